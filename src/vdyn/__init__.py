@@ -1,0 +1,25 @@
+"""vdyn: vehicle handling dynamics of passenger cars and heavy trucks.
+
+SI units inside, ISO 8855 axes (x forward, y left, z up); see :mod:`vdyn.conventions`.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from vdyn.errors import ModelError, ParameterError, SimulationError, TireFileError, VdynError
+from vdyn.params import Vehicle, load_vehicle
+
+try:
+    __version__ = version("vdyn")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree without install
+    __version__ = "0+unknown"
+
+__all__ = [
+    "ModelError",
+    "ParameterError",
+    "SimulationError",
+    "TireFileError",
+    "VdynError",
+    "Vehicle",
+    "__version__",
+    "load_vehicle",
+]

@@ -1,0 +1,222 @@
+"""The ``vdyn`` command line: the top layer, presenting what the layers below compute.
+
+Errors a user can cause (missing file, bad YAML, invalid values) print one message and exit with status 1,
+never a traceback.
+"""
+
+import functools
+import json
+from enum import Enum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from vdyn.errors import VdynError
+from vdyn.units import DEG, G, KPH, kph_to_mps, mps_to_kph
+
+app = typer.Typer(
+    help=(
+        "vdyn: vehicle handling dynamics for cars and heavy trucks.\n\n"
+        "Describe a vehicle in a YAML file (or pick a bundled one with `vdyn vehicles`), check it with "
+        "`vdyn check`, and see how it handles with `vdyn analyze`: understeer gradient, characteristic and "
+        "critical speed, yaw-rate gains, natural frequency and damping, step-response metrics, and for "
+        "tractor-semitrailers and A-doubles the jackknife / sway onset."
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+console = Console()
+error_console = Console(stderr=True)
+
+
+class SpeedUnit(str, Enum):
+    kph = "kph"
+    mps = "mps"
+
+
+def user_errors(command):
+    """Turn vdyn errors into one red line on stderr and exit status 1."""
+
+    @functools.wraps(command)
+    def wrapper(*args, **kwargs):
+        try:
+            return command(*args, **kwargs)
+        except VdynError as exc:
+            error_console.print(f"[bold red]error:[/] {exc}", highlight=False, markup=True)
+            raise typer.Exit(1) from None
+
+    return wrapper
+
+
+def parse_speeds(text: str, unit: SpeedUnit) -> list[float]:
+    """``"60,80,100"`` in ``unit`` -> speeds [m/s]."""
+    from vdyn.errors import ParameterError
+
+    try:
+        values = [float(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise ParameterError(f"--speed {text!r}: give comma-separated numbers, e.g. 60,80,100") from None
+    if not values or any(not value > 0 for value in values):
+        raise ParameterError(f"--speed {text!r}: every speed must be > 0")
+    return [kph_to_mps(value) if unit is SpeedUnit.kph else value for value in values]
+
+
+def _fmt(value, scale=1.0, digits=3):
+    return "-" if value is None else f"{value * scale:.{digits}g}"
+
+
+VehicleArg = Annotated[str, typer.Argument(help="Vehicle file (YAML) or bundled vehicle name (see `vdyn vehicles`).")]
+
+
+@app.command()
+@user_errors
+def analyze(
+    vehicle: VehicleArg,
+    speed: Annotated[str, typer.Option(help="Comma-separated forward speeds.")] = "40,60,80,100,120",
+    units: Annotated[SpeedUnit, typer.Option(help="Unit of --speed.")] = SpeedUnit.kph,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object (SI units, speeds in m/s).")] = False,
+    plot: Annotated[Path | None, typer.Option(help="Write PNG plots into this directory.")] = None,
+):
+    """Linear handling analysis: steady state, stability, gains and step metrics at each speed."""
+    from vdyn.linear import analyze as run_analysis
+    from vdyn.params import load_vehicle
+
+    model = load_vehicle(vehicle)
+    speeds = parse_speeds(speed, units)
+    result = run_analysis(model, speeds)
+    if plot is not None:
+        from vdyn.plots.linear import write_linear_plots
+
+        paths = write_linear_plots(model, speeds, plot)
+        if not as_json:
+            console.print(f"wrote {len(paths)} plots to {plot}")
+    if as_json:
+        print(json.dumps(result, indent=2))
+        return
+    _print_analysis(model, result)
+
+
+def _print_analysis(vehicle, result):
+    console.print(f"[bold]{vehicle.name}[/]  ({result['units_count']} unit{'s' if result['units_count'] > 1 else ''})")
+    k = result["understeer_gradient"]
+    summary = Table(show_header=False, box=None)
+    summary.add_row("understeer gradient", f"{k * 1e3:.4g} mrad/(m/s^2) = {result['understeer_gradient_deg_per_g']:.3g} deg/g")
+    summary.add_row("effective wheelbase", f"{result['effective_wheelbase']:.4g} m")
+    for key, label in (("characteristic_speed", "characteristic speed"), ("critical_speed", "critical speed")):
+        if key in result:
+            value = result[key]
+            summary.add_row(label, "-" if value is None else f"{value:.4g} m/s = {mps_to_kph(value):.4g} km/h")
+    if "static_margin" in result:
+        summary.add_row("stability factor", f"{result['stability_factor']:.4g} s^2/m^2")
+        summary.add_row("neutral steer point", f"{result['neutral_steer_point']:+.3g} m from the CG (+ forward)")
+        summary.add_row("static margin", f"{result['static_margin'] * 100:.3g} % of the wheelbase")
+    else:
+        mode = result["unstable_mode"]
+        summary.add_row("unstable mode", mode or f"none up to {result['critical_speed_search_range'][1]:.0f} m/s")
+        for j, unit in enumerate(result["units"][1:], start=2):
+            summary.add_row(
+                f"unit {j} (trailing)",
+                f"wheelbase {unit['wheelbase']:.4g} m, understeer coefficient "
+                f"{unit['understeer_coefficient'] * G / DEG:.3g} deg/g",
+            )
+    console.print(summary)
+    table = Table(title="per speed (gains per rad of steer input)")
+    table.add_column("speed [km/h]", justify="right")
+    table.add_column("r/δ [1/s]", justify="right")
+    table.add_column("a_y/δ [g/deg]", justify="right")
+    table.add_column("β/δ [-]", justify="right")
+    single = result["units_count"] == 1
+    if single:
+        for label in ("f_n [Hz]", "ζ [-]", "T_r [s]", "T_peak [s]", "overshoot [%]"):
+            table.add_column(label, justify="right")
+    else:
+        table.add_column("θ/δ per hitch [-]", justify="right")
+        table.add_column("max Re λ [1/s]", justify="right")
+    for point in result["speeds"]:
+        row = [
+            f"{point['speed'] / KPH:.4g}",
+            _fmt(point["yaw_rate_gain"]),
+            _fmt(point["lateral_acceleration_gain"], DEG / G),
+            _fmt(point["sideslip_gain"]),
+        ]
+        if single:
+            step = point["step"]
+            row += [
+                _fmt(point["natural_frequency"], 1 / (2 * 3.141592653589793)),
+                _fmt(point["damping_ratio"]),
+                _fmt(step["yaw_rate_response_time"]),
+                _fmt(step["yaw_rate_peak_time"]),
+                _fmt(step["yaw_rate_overshoot"], 100.0),
+            ]
+        else:
+            row += [", ".join(_fmt(gain) for gain in point["articulation_gain"]), f"{point['eigenvalues'][0][0]:.3g}"]
+        table.add_row(*row)
+    console.print(table)
+
+
+@app.command()
+@user_errors
+def vehicles():
+    """List the bundled example vehicles."""
+    from vdyn.params import bundled_vehicles, load_vehicle
+
+    table = Table(title="bundled vehicles (use the name wherever a vehicle file is expected)")
+    for column in ("name", "vehicle", "units", "axles", "description"):
+        table.add_column(column)
+    for name, path in sorted(bundled_vehicles().items()):
+        vehicle = load_vehicle(path)
+        table.add_row(
+            name,
+            vehicle.name,
+            " + ".join(unit.name for unit in vehicle.units),
+            str(sum(len(unit.axles) for unit in vehicle.units)),
+            vehicle.description or "",
+        )
+    console.print(table)
+
+
+@app.command()
+@user_errors
+def check(vehicle: VehicleArg):
+    """Validate a vehicle file and print derived quantities: wheelbases, static loads, effective wheelbase."""
+    from vdyn.linear import steady_state_handling
+    from vdyn.params import load_vehicle
+    from vdyn.params.static import static_loads, wheelbase
+
+    model = load_vehicle(vehicle)
+    loads = static_loads(model)
+    handling = steady_state_handling(model)
+    console.print(f"[bold green]valid[/]: {model.name}" + (f" — {model.source}" if model.source else ""))
+    for j, unit in enumerate(model.units):
+        console.print(
+            f"[bold]unit {j + 1}: {unit.name}[/]  mass {unit.mass:g} kg, yaw inertia {unit.yaw_inertia:g} kg m^2, "
+            f"wheelbase {wheelbase(unit):.3f} m"
+        )
+        table = Table(box=None)
+        for column in ("axle", "x [m]", "C [kN/rad]", "steer [-]", "static load [kN]", "[t]"):
+            table.add_column(column, justify="right")
+        for i, axle in enumerate(unit.axles):
+            load = loads.axles[j][i]
+            table.add_row(
+                axle.name or str(i + 1),
+                f"{axle.x:+.3f}",
+                f"{axle.cornering_stiffness / 1e3:g}",
+                f"{axle.steer:g}",
+                _fmt(load, 1e-3, 4),
+                _fmt(load, 1 / (1e3 * G), 4),
+            )
+        console.print(table)
+    for k, hitch in enumerate(model.hitches):
+        console.print(
+            f"hitch {k + 1} ({hitch.name or hitch.kind or 'hitch'}): {hitch.x_leading:+.3f} m on unit {k + 1}, "
+            f"{hitch.x_trailing:+.3f} m on unit {k + 2}; static load {_fmt(loads.hitches[k], 1e-3, 4)} kN"
+        )
+    console.print(f"effective wheelbase (steady turning, lead unit): {handling.effective_wheelbase:.4f} m")
+
+
+def main():  # pragma: no cover - console entry point alias
+    app()

@@ -1,0 +1,25 @@
+"""Exceptions raised by vdyn.
+
+Every error vdyn raises on purpose is a :class:`VdynError`, so callers (and the CLI) can tell a bad input from a
+bug. Messages name the offending field or file, the value found and what is allowed.
+"""
+
+
+class VdynError(Exception):
+    """Base class of all vdyn errors."""
+
+
+class ParameterError(VdynError, ValueError):
+    """A vehicle or model parameter is missing, unknown or outside its allowed range."""
+
+
+class TireFileError(VdynError, ValueError):
+    """A tire property file cannot be read; the message names the file and line."""
+
+
+class ModelError(VdynError):
+    """A model cannot be built or evaluated for the given vehicle (e.g. no steady state exists)."""
+
+
+class SimulationError(VdynError):
+    """A simulation could not be set up."""

@@ -1,0 +1,28 @@
+# Three-axle rigid truck (6x4, 26 t GVW class) with a tandem drive.
+# Source: illustrative values of the class chosen by the vdyn developers: 5.8 m from the front axle to the
+# tandem centre, 1.3 m tandem spread, 9 t front / 17 t tandem static loads at 26 t, yaw radius of gyration
+# 2.8 m; cornering stiffness about 190 kN/rad per steer tire and 100 kN/rad per drive tire (duals), the order
+# of magnitude of 315/80R22.5 and 295/80R22.5 tires at these loads. Not a specific product.
+name: Rigid truck 6x4
+description: Three-axle rigid truck, front steer, tandem drive with dual tires
+source: illustrative values of the class (vdyn developers)
+units:
+  - name: truck
+    kind: truck
+    mass: 26000
+    yaw_inertia: 200000
+    cg_height: 1.6
+    axles:
+      - name: steer
+        x: 3.8
+        cornering_stiffness: 380000   # 2 single tires
+        steer: 1.0
+        track: 2.05
+      - name: drive 1
+        x: -1.35
+        cornering_stiffness: 400000   # 4 tires (duals)
+        track: 1.85
+      - name: drive 2
+        x: -2.65
+        cornering_stiffness: 400000
+        track: 1.85

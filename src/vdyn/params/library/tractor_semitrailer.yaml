@@ -1,0 +1,33 @@
+# 6x4 tractor with a loaded 3-axle semitrailer (40 t class).
+# Source: illustrative values of the class chosen by the vdyn developers: tractor 7.5 t, 4.1 m wheelbase to
+# the tandem centre, fifth wheel 0.3 m ahead of it; semitrailer 30 t loaded, kingpin 5.2 m ahead of its CG,
+# 7.7 m from the kingpin to the tridem centre, 1.31 m axle spread; cornering stiffness about 190 kN/rad per
+# steer tire, 110 kN/rad per drive tire (duals), 175 kN/rad per trailer tire (wide singles). Not a specific
+# product.
+name: Tractor-semitrailer 6x4 + 3-axle
+description: Five-axle tractor-semitrailer, loaded
+source: illustrative values of the class (vdyn developers)
+units:
+  - name: tractor
+    kind: tractor
+    mass: 7500
+    yaw_inertia: 30000
+    cg_height: 1.0
+    axles:
+      - {name: steer, x: 1.3, cornering_stiffness: 380000, steer: 1.0, track: 2.05}
+      - {name: drive 1, x: -2.15, cornering_stiffness: 440000, track: 1.85}
+      - {name: drive 2, x: -3.45, cornering_stiffness: 440000, track: 1.85}
+  - name: semitrailer
+    kind: semitrailer
+    mass: 30000
+    yaw_inertia: 500000
+    cg_height: 1.9
+    axles:
+      - {name: trailer 1, x: -1.19, cornering_stiffness: 350000, track: 2.04}
+      - {name: trailer 2, x: -2.5, cornering_stiffness: 350000, track: 2.04}
+      - {name: trailer 3, x: -3.81, cornering_stiffness: 350000, track: 2.04}
+hitches:
+  - name: fifth wheel
+    kind: fifth_wheel
+    x_leading: -2.5     # m, on the tractor relative to its CG
+    x_trailing: 5.2     # m, kingpin on the semitrailer relative to its CG

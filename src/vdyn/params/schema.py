@@ -1,0 +1,160 @@
+"""Pydantic schemas of a vehicle: a chain of rigid units with axles, joined by hitches.
+
+All quantities are SI: lengths [m], masses [kg], inertias [kg m^2], cornering stiffness [N/rad]. Longitudinal
+positions ``x`` are relative to the unit's centre of gravity, positive forward (ISO 8855, see
+:mod:`vdyn.conventions`). Unknown keys are rejected; every bound is checked when the file is loaded.
+"""
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+#: Longitudinal positions are limited to this magnitude [m]: larger values are typing errors.
+MAX_POSITION = 50.0
+
+Position = Annotated[float, Field(ge=-MAX_POSITION, le=MAX_POSITION)]
+Positive = Annotated[float, Field(gt=0.0)]
+
+
+class Schema(BaseModel):
+    """Base of every vdyn parameter schema: no unknown keys, no NaN or infinity, frozen."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
+
+
+class Axle(Schema):
+    """One axle (or axle line) of a unit.
+
+    Attributes
+    ----------
+    x : float
+        Axle position relative to the unit's CG, positive forward [m].
+    cornering_stiffness : float
+        Cornering stiffness of the whole axle, all its tires together, positive [N/rad].
+    steer : float
+        Road-wheel angle of this axle per unit steer input [-]; 0 (the default) for an unsteered axle.
+    name : str, optional
+        Label used in reports.
+    track : float, optional
+        Track width [m].
+    """
+
+    x: Position
+    cornering_stiffness: Positive
+    steer: Annotated[float, Field(ge=-10.0, le=10.0)] = 0.0
+    name: str | None = None
+    track: Annotated[float, Field(gt=0.0, le=5.0)] | None = None
+
+
+UnitKind = Literal["car", "truck", "tractor", "semitrailer", "dolly", "full_trailer", "trailer", "bus"]
+
+
+class Unit(Schema):
+    """A rigid body of the vehicle with its axles.
+
+    Attributes
+    ----------
+    name : str
+        Label of the unit.
+    mass : float
+        Total mass of the unit including payload [kg].
+    yaw_inertia : float
+        Yaw moment of inertia about the unit's CG [kg m^2].
+    axles : list of Axle
+        The unit's axles in any order.
+    kind : str, optional
+        What the unit is (car, truck, tractor, semitrailer, dolly, full_trailer, trailer, bus).
+    cg_height : float, optional
+        Height of the CG above the ground [m].
+    notes : str, optional
+        Free text.
+    """
+
+    name: str
+    mass: Positive
+    yaw_inertia: Positive
+    axles: list[Axle] = Field(default_factory=list)
+    kind: UnitKind | None = None
+    cg_height: Annotated[float, Field(ge=0.0, le=10.0)] | None = None
+    notes: str | None = None
+
+    @property
+    def axle_positions(self) -> list[float]:
+        """Axle positions relative to the CG [m], front to rear."""
+        return sorted((axle.x for axle in self.axles), reverse=True)
+
+
+class Hitch(Schema):
+    """Articulated joint between unit k (leading) and unit k+1 (trailing): fifth wheel, pin or drawbar eye.
+
+    Attributes
+    ----------
+    x_leading : float
+        Hitch position on the leading unit relative to its CG, positive forward [m].
+    x_trailing : float
+        Hitch position on the trailing unit relative to its CG, positive forward [m].
+    kind : str, optional
+        ``fifth_wheel`` or ``pin`` (ball, pintle hook, drawbar).
+    name : str, optional
+        Label used in reports.
+    """
+
+    x_leading: Position
+    x_trailing: Position
+    kind: Literal["fifth_wheel", "pin"] | None = None
+    name: str | None = None
+
+
+class Vehicle(Schema):
+    """A vehicle: one unit, or a chain of units joined by hitches (hitch k joins unit k and unit k+1).
+
+    Attributes
+    ----------
+    name : str
+        Name of the vehicle.
+    units : list of Unit
+        The units from the front (lead unit) to the rear.
+    hitches : list of Hitch
+        ``len(units) - 1`` hitches; hitch k joins unit k and unit k+1.
+    description, source : str, optional
+        What the vehicle is, and where its numbers come from.
+    """
+
+    name: str
+    units: Annotated[list[Unit], Field(min_length=1)]
+    hitches: list[Hitch] = Field(default_factory=list)
+    description: str | None = None
+    source: str | None = None
+
+    @property
+    def is_combination(self) -> bool:
+        """True for a vehicle of more than one unit."""
+        return len(self.units) > 1
+
+    @model_validator(mode="after")
+    def _check_chain(self):
+        errors = []
+        if len(self.hitches) != len(self.units) - 1:
+            errors.append(
+                f"hitches: {len(self.hitches)} given for {len(self.units)} units; "
+                f"a chain of {len(self.units)} units needs exactly {len(self.units) - 1}"
+            )
+        lead = self.units[0]
+        if len(set(lead.axle_positions)) < 2:
+            errors.append(
+                f"units[0].axles: the lead unit '{lead.name}' has {len(lead.axles)} axle(s) at "
+                f"{len(set(lead.axle_positions))} distinct position(s); it needs axles at two or more distinct "
+                "positions x"
+            )
+        for k, (unit, hitch) in enumerate(zip(self.units[1:], self.hitches, strict=False), start=1):
+            if not any(axle.x < hitch.x_trailing for axle in unit.axles):
+                errors.append(
+                    f"units[{k}].axles: the trailing unit '{unit.name}' has no axle behind its hitch "
+                    f"(hitches[{k - 1}].x_trailing = {hitch.x_trailing} m); at least one axle needs x < "
+                    f"{hitch.x_trailing}"
+                )
+        if not any(axle.steer != 0.0 for unit in self.units for axle in unit.axles):
+            errors.append("units: no axle is steered; give at least one axle a non-zero `steer` gain")
+        if errors:
+            raise ValueError("; ".join(errors))
+        return self

@@ -1,0 +1,83 @@
+"""Static quantities derived from a vehicle's parameters: wheelbases, axle groups and static axle loads."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vdyn.params.schema import Unit, Vehicle
+from vdyn.units import G
+
+#: Axles closer than this [m] form one group (tandem, tridem) that shares its load equally.
+GROUP_SPACING = 2.0
+
+
+@dataclass(frozen=True)
+class StaticLoads:
+    """Static vertical loads on level ground [N] (None where the supports are statically indeterminate).
+
+    Attributes
+    ----------
+    axles : list of list of (float or None)
+        Per unit, the load of each axle in the order of the vehicle file [N].
+    hitches : list of (float or None)
+        Vertical load carried by each hitch (kingpin or tongue load) [N].
+    """
+
+    axles: list
+    hitches: list
+
+
+def wheelbase(unit: Unit) -> float:
+    """Distance from the foremost to the rearmost axle of a unit [m]."""
+    positions = unit.axle_positions
+    return positions[0] - positions[-1]
+
+
+def axle_groups(unit: Unit, spacing: float = GROUP_SPACING) -> list[list[int]]:
+    """Indices of the unit's axles grouped into load-sharing groups, front group first.
+
+    Consecutive axles (sorted front to rear) closer than ``spacing`` [m] share one group.
+    """
+    order = sorted(range(len(unit.axles)), key=lambda i: -unit.axles[i].x)
+    groups: list[list[int]] = []
+    for i in order:
+        if groups and unit.axles[groups[-1][-1]].x - unit.axles[i].x < spacing:
+            groups[-1].append(i)
+        else:
+            groups.append([i])
+    return groups
+
+
+def static_loads(vehicle: Vehicle, spacing: float = GROUP_SPACING) -> StaticLoads:
+    """Static axle and hitch loads by the lever rule, from the rearmost unit forward.
+
+    Each unit rests on its axle groups (equal load sharing inside a group, groups found with ``spacing`` [m])
+    and, for a trailing unit, on its front hitch; it carries the hitch load of the unit behind it. A unit with
+    exactly two supports is statically determinate; otherwise its loads (and those ahead of it) are None.
+    """
+    n = len(vehicle.units)
+    axle_loads: list = [[None] * len(unit.axles) for unit in vehicle.units]
+    hitch_loads: list = [None] * (n - 1)
+    carried = 0.0  # load from the trailing hitch of the current unit [N]
+    for j in range(n - 1, -1, -1):
+        unit = vehicle.units[j]
+        groups = axle_groups(unit, spacing)
+        supports = [float(np.mean([unit.axles[i].x for i in group])) for group in groups]
+        if j > 0:
+            supports.append(vehicle.hitches[j - 1].x_trailing)
+        if carried is None or len(supports) != 2 or supports[0] == supports[1]:
+            carried = None
+            continue
+        forces = [(unit.mass * G, 0.0)]
+        if j < n - 1:
+            forces.append((carried, vehicle.hitches[j].x_leading))
+        first, second = supports
+        load_first = sum(f * (x - second) for f, x in forces) / (first - second)
+        reactions = [load_first, sum(f for f, _ in forces) - load_first]
+        for group, load in zip(groups, reactions, strict=False):
+            for i in group:
+                axle_loads[j][i] = load / len(group)
+        if j > 0:
+            hitch_loads[j - 1] = reactions[-1]
+            carried = reactions[-1]
+    return StaticLoads(axle_loads, hitch_loads)

@@ -1,0 +1,1 @@
+"""Matplotlib figures (imported lazily: ``import vdyn`` does not load matplotlib)."""
