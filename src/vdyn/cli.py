@@ -6,7 +6,7 @@ never a traceback.
 
 import functools
 import json
-from enum import Enum
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
 
@@ -15,7 +15,7 @@ from rich.console import Console
 from rich.table import Table
 
 from vdyn.errors import VdynError
-from vdyn.units import DEG, G, KPH, kph_to_mps, mps_to_kph
+from vdyn.units import DEG, KPH, G, kph_to_mps, mps_to_kph
 
 app = typer.Typer(
     help=(
@@ -33,7 +33,7 @@ console = Console()
 error_console = Console(stderr=True)
 
 
-class SpeedUnit(str, Enum):
+class SpeedUnit(StrEnum):
     kph = "kph"
     mps = "mps"
 
@@ -104,9 +104,15 @@ def _print_analysis(vehicle, result):
     console.print(f"[bold]{vehicle.name}[/]  ({result['units_count']} unit{'s' if result['units_count'] > 1 else ''})")
     k = result["understeer_gradient"]
     summary = Table(show_header=False, box=None)
-    summary.add_row("understeer gradient", f"{k * 1e3:.4g} mrad/(m/s^2) = {result['understeer_gradient_deg_per_g']:.3g} deg/g")
+    summary.add_row(
+        "understeer gradient",
+        f"{k * 1e3:.4g} mrad/(m/s^2) = {result['understeer_gradient_deg_per_g']:.3g} deg/g",
+    )
     summary.add_row("effective wheelbase", f"{result['effective_wheelbase']:.4g} m")
-    for key, label in (("characteristic_speed", "characteristic speed"), ("critical_speed", "critical speed")):
+    for key, label in (
+        ("characteristic_speed", "characteristic speed"),
+        ("critical_speed", "critical speed"),
+    ):
         if key in result:
             value = result[key]
             summary.add_row(label, "-" if value is None else f"{value:.4g} m/s = {mps_to_kph(value):.4g} km/h")
@@ -153,7 +159,10 @@ def _print_analysis(vehicle, result):
                 _fmt(step["yaw_rate_overshoot"], 100.0),
             ]
         else:
-            row += [", ".join(_fmt(gain) for gain in point["articulation_gain"]), f"{point['eigenvalues'][0][0]:.3g}"]
+            row += [
+                ", ".join(_fmt(gain) for gain in point["articulation_gain"]),
+                f"{point['eigenvalues'][0][0]:.3g}",
+            ]
         table.add_row(*row)
     console.print(table)
 
@@ -165,16 +174,17 @@ def vehicles():
     from vdyn.params import bundled_vehicles, load_vehicle
 
     table = Table(title="bundled vehicles (use the name wherever a vehicle file is expected)")
-    for column in ("name", "vehicle", "units", "axles", "description"):
-        table.add_column(column)
+    table.add_column("name", no_wrap=True, style="bold")
+    table.add_column("units")
+    table.add_column("axles", justify="right")
+    table.add_column("vehicle")
     for name, path in sorted(bundled_vehicles().items()):
         vehicle = load_vehicle(path)
         table.add_row(
             name,
-            vehicle.name,
             " + ".join(unit.name for unit in vehicle.units),
             str(sum(len(unit.axles) for unit in vehicle.units)),
-            vehicle.description or "",
+            vehicle.name + (f": {vehicle.description}" if vehicle.description else ""),
         )
     console.print(table)
 

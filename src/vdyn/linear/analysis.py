@@ -110,7 +110,10 @@ def analyze(vehicle, speeds, max_speed=None) -> dict:
                 for wheelbase, coefficient in zip(handling.unit_wheelbase, handling.unit_understeer, strict=True)
             ],
             "hitches": [
-                {"articulation_per_curvature": geometric, "articulation_per_lateral_acceleration": coefficient}
+                {
+                    "articulation_per_curvature": geometric,
+                    "articulation_per_lateral_acceleration": coefficient,
+                }
                 for geometric, coefficient in zip(
                     handling.articulation_geometric, handling.articulation_coefficient, strict=True
                 )

@@ -12,8 +12,8 @@ from the two steady equilibrium equations gives (derivation in ``docs/linear.md`
           K = \frac{-m C_1}{C_0 B_1 - C_1 B_0},
 
 with ``C_n = sum C_i x_i^n`` and ``B_n = sum C_i s_i x_i^n``; for two axles with front steer these reduce to the
-wheelbase and ``K = m (b/C_f - a/C_r)/L`` (Gillespie, *Fundamentals of Vehicle Dynamics*, 1992, eq. 6-15 in
-rad per m/s^2). The stability factor is ``K/L_eff`` [s^2/m^2]; the yaw-rate gain is
+wheelbase and ``K = m (b/C_f - a/C_r)/L`` (Gillespie, *Fundamentals of Vehicle Dynamics*, 1992, ch. 6, there
+in rad per g). The stability factor is ``K/L_eff`` [s^2/m^2]; the yaw-rate gain is
 ``u / (L_eff + K u^2)``, so ``sqrt(L_eff/K)`` is the characteristic speed (``K/L_eff > 0``) and
 ``sqrt(-L_eff/K)`` the critical speed (``K/L_eff < 0``). For a combination the same holds for the lead unit
 with its trailers attached, computed by :meth:`YawPlaneModel.steady_state_coefficients`.
@@ -112,8 +112,10 @@ def steady_state_handling(vehicle) -> SteadyStateHandling:
     model = yaw_plane_model(vehicle)
     coefficients = model.steady_state_coefficients()
     wheelbase, gradient = coefficients.steer
+    neutral = abs(gradient / wheelbase) < NEUTRAL_STEER_TOLERANCE
+    if neutral:  # rounding residue of an exactly neutral vehicle
+        gradient = 0.0
     factor = gradient / wheelbase
-    neutral = abs(factor) < NEUTRAL_STEER_TOLERANCE
     neutral_point = static_margin = None
     if model.n_units == 1:
         stiffness = model.tire_stiffness
@@ -123,8 +125,8 @@ def steady_state_handling(vehicle) -> SteadyStateHandling:
         effective_wheelbase=wheelbase,
         understeer_gradient=gradient,
         stability_factor=factor,
-        characteristic_speed=float(np.sqrt(1.0 / factor)) if factor > 0 and not neutral else None,
-        critical_speed=float(np.sqrt(-1.0 / factor)) if factor < 0 and not neutral else None,
+        characteristic_speed=float(np.sqrt(1.0 / factor)) if factor > 0 else None,
+        critical_speed=float(np.sqrt(-1.0 / factor)) if factor < 0 else None,
         neutral_steer_point=neutral_point,
         static_margin=static_margin,
         unit_wheelbase=(wheelbase, *coefficients.hitch_sideslip[0].tolist()),

@@ -57,7 +57,13 @@ class LinearSystem:
         import control
 
         return control.ss(
-            self.A, self.B, self.C, self.D, states=list(self.states), outputs=list(self.outputs), inputs=["steer"]
+            self.A,
+            self.B,
+            self.C,
+            self.D,
+            states=list(self.states),
+            outputs=list(self.outputs),
+            inputs=["steer"],
         )
 
 

@@ -237,9 +237,7 @@ class YawPlaneModel:
         w_over_u = np.zeros((n_w, 2))
         w_over_u[0] = beta_1
         w_over_u[1:, 0] = 1.0
-        sideslip = np.array(
-            [t @ w_over_u + s @ theta for t, s in zip(self._lateral, self._theta_rows, strict=True)]
-        )
+        sideslip = np.array([t @ w_over_u + s @ theta for t, s in zip(self._lateral, self._theta_rows, strict=True)])
         articulation = self._full_articulation(theta)
         hitch = sideslip[1:] + np.outer(self.hitch_trailing, [1.0, 0.0])
         return SteadyStateCoefficients(

@@ -33,9 +33,7 @@ class _UniqueKeyLoader(yaml.SafeLoader):
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=deep)
             if key in seen:
-                raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key {key!r}", key_node.start_mark
-                )
+                raise yaml.constructor.ConstructorError(None, None, f"duplicate key {key!r}", key_node.start_mark)
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
 
@@ -147,9 +145,7 @@ def allowed_keys(loc) -> list[str]:
         if isinstance(part, int):
             continue
         annotation = model.model_fields[part].annotation
-        model = next(
-            arg for arg in _flatten(annotation) if isinstance(arg, type) and issubclass(arg, BaseModel)
-        )
+        model = next(arg for arg in _flatten(annotation) if isinstance(arg, type) and issubclass(arg, BaseModel))
     return list(model.model_fields)
 
 

@@ -49,8 +49,9 @@ def plot_gains(vehicle, max_speed=50.0):
         axes[2].legend()
     for axis in axes:
         axis.grid(True)
-        limit = np.nanpercentile(np.abs(axis.lines[0].get_ydata()), 95) * 2.0
-        axis.set_ylim(-limit, limit) if np.isfinite(limit) and limit > 0 else None
+        limit = 2.0 * np.nanpercentile(np.abs(axis.lines[0].get_ydata()), 95)  # clip the critical-speed pole
+        if np.isfinite(limit) and limit > 0:
+            axis.set_ylim(-limit, limit)
     axes[-1].set_xlabel("speed [km/h]")
     figure.suptitle(f"{getattr(vehicle, 'name', '')}: steady-state gains")
     figure.tight_layout()
@@ -146,8 +147,9 @@ def plot_stability(vehicle, max_speed=60.0):
         axis.annotate(
             f"critical {mps_to_kph(onset.speed):.1f} km/h ({onset.mode})",
             (mps_to_kph(onset.speed), 0.0),
-            xytext=(5, 10),
+            xytext=(-5, 10),
             textcoords="offset points",
+            ha="right",
             color="tab:red",
         )
     axis.set_ylim(max(values.real.min(), -10.0), max(values.real.max() * 1.2, 0.5))

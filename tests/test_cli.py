@@ -1,0 +1,135 @@
+"""The vdyn command line: JSON contract, tables, plots and readable errors without tracebacks."""
+
+import json
+import shutil
+import subprocess
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from vdyn.cli import app
+from vdyn.linear import analyze
+from vdyn.params import load_vehicle
+from vdyn.units import kph_to_mps
+
+from .conftest import SEDAN
+
+runner = CliRunner()
+
+
+def run(*args):
+    return runner.invoke(app, list(args), terminal_width=200)
+
+
+def test_analyze_json_single_unit_matches_the_library():
+    result = run("analyze", "sedan", "--speed", "60,80,100", "--json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    expected = analyze(load_vehicle("sedan"), [kph_to_mps(v) for v in (60, 80, 100)])
+    assert data["understeer_gradient"] == pytest.approx(expected["understeer_gradient"], rel=1e-12)
+    assert [point["speed"] for point in data["speeds"]] == pytest.approx([60 / 3.6, 80 / 3.6, 100 / 3.6])
+    point = data["speeds"][1]
+    for key in (
+        "eigenvalues",
+        "natural_frequency",
+        "damping_ratio",
+        "yaw_rate_gain",
+        "lateral_acceleration_gain",
+        "sideslip_gain",
+        "curvature_gain",
+    ):
+        assert key in point
+    assert all(len(pair) == 2 for pair in point["eigenvalues"])
+    assert data["critical_speed"] is None
+    assert data["characteristic_speed"] == pytest.approx(30.059, rel=1e-4)
+
+
+def test_analyze_json_speeds_in_mps():
+    data = json.loads(run("analyze", "sports_coupe", "--speed", "20,30", "--units", "mps", "--json").stdout)
+    assert [point["speed"] for point in data["speeds"]] == [20.0, 30.0]
+    assert data["critical_speed"] == pytest.approx(34.744, rel=1e-4)
+    assert data["characteristic_speed"] is None
+
+
+def test_analyze_json_combination():
+    result = run("analyze", "tractor_semitrailer", "--speed", "20", "--units", "mps", "--json")
+    data = json.loads(result.stdout)
+    assert set(data) >= {"critical_speed", "unstable_mode", "speeds"}
+    assert data["unstable_mode"] in ("divergent", "oscillatory", None)
+    assert len(data["speeds"][0]["articulation_gain"]) == 1
+    assert data["speeds"][0]["yaw_rate_gain"] > 0
+
+
+def test_analyze_table():
+    result = run("analyze", "sedan")
+    assert result.exit_code == 0
+    assert "understeer gradient" in result.stdout and "deg/g" in result.stdout
+    assert "characteristic speed" in result.stdout
+    result = run("analyze", "a_double", "--speed", "80")
+    assert result.exit_code == 0 and "unstable mode" in result.stdout
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("vehicle", "expected"), [("sedan", "step.png"), ("tractor_semitrailer", "stability.png")])
+def test_analyze_writes_plots(tmp_path, vehicle, expected):
+    result = run("analyze", vehicle, "--speed", "60,100", "--plot", str(tmp_path))
+    assert result.exit_code == 0, result.output
+    written = {path.name for path in tmp_path.iterdir()}
+    assert {"gains.png", "root_locus.png", "bode.png", expected} <= written
+    assert all((tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for name in written)
+
+
+def test_vehicles_lists_the_bundled_examples():
+    result = run("vehicles")
+    assert result.exit_code == 0
+    for name in ("sedan", "sports_coupe", "rigid_truck_6x4", "tractor_semitrailer", "a_double"):
+        assert name in result.stdout
+
+
+def test_check_prints_derived_quantities():
+    result = run("check", "tractor_semitrailer")
+    assert result.exit_code == 0
+    assert "valid" in result.stdout and "wheelbase" in result.stdout and "static load" in result.stdout
+    assert "effective wheelbase" in result.stdout
+
+
+def _write(tmp_path, text):
+    path = tmp_path / "vehicle.yaml"
+    path.write_text(text)
+    return str(path)
+
+
+@pytest.mark.parametrize(
+    ("make", "expected"),
+    [
+        (lambda tmp: str(tmp / "missing.yaml"), "no such vehicle file"),
+        (lambda tmp: _write(tmp, "name: [unclosed\n"), "invalid YAML"),
+        (lambda tmp: _write(tmp, yaml.safe_dump({**SEDAN, "colour": "red"})), "colour: unknown key"),
+        (
+            lambda tmp: _write(tmp, yaml.safe_dump(SEDAN).replace("mass: 1500.0", "mass: -3.0")),
+            "units[0].mass = -3.0",
+        ),
+        (lambda tmp: "no_such_bundled_vehicle", "neither a vehicle file nor a bundled vehicle"),
+    ],
+)
+@pytest.mark.parametrize("command", ["analyze", "check"])
+def test_bad_input_gives_one_message_and_exit_1(tmp_path, make, expected, command):
+    result = run(command, make(tmp_path))
+    assert result.exit_code == 1
+    assert expected in result.stderr.replace("\n", "")
+    assert "Traceback" not in result.output + result.stderr
+
+
+def test_bad_speed_option():
+    result = run("analyze", "sedan", "--speed", "fast")
+    assert result.exit_code == 1 and "--speed" in result.stderr
+    result = run("analyze", "sedan", "--speed", "0,-5")
+    assert result.exit_code == 1 and "> 0" in result.stderr
+
+
+@pytest.mark.skipif(shutil.which("vdyn") is None, reason="console script not installed")
+def test_console_script_help_tells_the_story():
+    result = subprocess.run(["vdyn", "--help"], capture_output=True, text=True, check=True)
+    for word in ("analyze", "check", "vehicles"):
+        assert word in result.stdout
