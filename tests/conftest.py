@@ -6,6 +6,18 @@ import pytest
 
 from vdyn.params import vehicle_from_dict
 
+#: Per-speed keys of the ``analyze`` JSON contract for a single unit.
+SINGLE_UNIT_SPEED_KEYS = (
+    "eigenvalues",
+    "natural_frequency",
+    "damping_ratio",
+    "yaw_rate_gain",
+    "lateral_acceleration_gain",
+    "sideslip_gain",
+    "curvature_gain",
+    "step",
+)
+
 SEDAN = {
     "name": "test sedan",
     "units": [
