@@ -13,7 +13,7 @@ from vdyn.linear import analyze
 from vdyn.params import load_vehicle
 from vdyn.units import kph_to_mps
 
-from .conftest import SEDAN
+from .conftest import SEDAN, SINGLE_UNIT_SPEED_KEYS
 
 runner = CliRunner()
 
@@ -30,16 +30,7 @@ def test_analyze_json_single_unit_matches_the_library():
     assert data["understeer_gradient"] == pytest.approx(expected["understeer_gradient"], rel=1e-12)
     assert [point["speed"] for point in data["speeds"]] == pytest.approx([60 / 3.6, 80 / 3.6, 100 / 3.6])
     point = data["speeds"][1]
-    for key in (
-        "eigenvalues",
-        "natural_frequency",
-        "damping_ratio",
-        "yaw_rate_gain",
-        "lateral_acceleration_gain",
-        "sideslip_gain",
-        "curvature_gain",
-    ):
-        assert key in point
+    assert set(SINGLE_UNIT_SPEED_KEYS) <= set(point)
     assert all(len(pair) == 2 for pair in point["eigenvalues"])
     assert data["critical_speed"] is None
     assert data["characteristic_speed"] == pytest.approx(30.059, rel=1e-4)

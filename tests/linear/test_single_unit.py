@@ -20,7 +20,7 @@ from vdyn.linear import (
 from vdyn.params import load_vehicle, vehicle_from_dict
 from vdyn.units import DEG, G
 
-from ..conftest import two_axle_car
+from ..conftest import SINGLE_UNIT_SPEED_KEYS, two_axle_car
 
 M, IZ, A, B, CF, CR = 1500.0, 2500.0, 1.1, 1.6, 110000.0, 120000.0
 L = A + B
@@ -213,16 +213,7 @@ def test_analyze_contract_single_unit():
         assert key in result
     point = result["speeds"][0]
     assert point["speed"] == 20.0
-    assert set(point) >= {
-        "eigenvalues",
-        "natural_frequency",
-        "damping_ratio",
-        "yaw_rate_gain",
-        "lateral_acceleration_gain",
-        "sideslip_gain",
-        "curvature_gain",
-        "step",
-    }
+    assert set(SINGLE_UNIT_SPEED_KEYS) <= set(point)
     assert set(point["step"]) >= {"yaw_rate_response_time", "yaw_rate_peak_time", "yaw_rate_overshoot"}
     state, _ = hand_matrices(20.0)
     hand = np.sort_complex(np.linalg.eigvals(state))
