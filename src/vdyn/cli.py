@@ -6,12 +6,14 @@ never a traceback.
 
 import functools
 import json
+import os
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from vdyn.errors import VdynError
@@ -39,15 +41,25 @@ class SpeedUnit(StrEnum):
 
 
 def user_errors(command):
-    """Turn vdyn errors into one red line on stderr and exit status 1."""
+    """Turn vdyn errors into one red message on stderr and exit status 1; anything else is an internal error
+    (exit status 2, traceback only with ``VDYN_DEBUG=1``)."""
 
     @functools.wraps(command)
     def wrapper(*args, **kwargs):
         try:
             return command(*args, **kwargs)
         except VdynError as exc:
-            error_console.print(f"[bold red]error:[/] {exc}", highlight=False, markup=True)
+            error_console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False)
             raise typer.Exit(1) from None
+        except Exception as exc:
+            if os.environ.get("VDYN_DEBUG"):
+                raise
+            error_console.print(
+                f"[bold red]internal error:[/] {escape(type(exc).__name__)}: {escape(str(exc))} "
+                "(set VDYN_DEBUG=1 for the traceback, and please report it)",
+                highlight=False,
+            )
+            raise typer.Exit(2) from None
 
     return wrapper
 
@@ -189,6 +201,13 @@ def vehicles():
     console.print(table)
 
 
+def _tire_label(axle) -> str:
+    count = f"{axle.tire_count} x "
+    if axle.tire is None:
+        return count + "-"
+    return count + (Path(axle.tire.file).name if axle.tire.model == "magic_formula" else axle.tire.model)
+
+
 @app.command()
 @user_errors
 def check(vehicle: VehicleArg):
@@ -200,6 +219,10 @@ def check(vehicle: VehicleArg):
     model = load_vehicle(vehicle)
     loads = static_loads(model)
     handling = steady_state_handling(model)
+    if any(axle.tire is not None for unit in model.units for axle in unit.axles):
+        from vdyn.tires import with_tire_stiffness
+
+        model = with_tire_stiffness(model)
     console.print(f"[bold green]valid[/]: {model.name}" + (f" — {model.source}" if model.source else ""))
     for j, unit in enumerate(model.units):
         console.print(
@@ -207,7 +230,7 @@ def check(vehicle: VehicleArg):
             f"wheelbase {wheelbase(unit):.3f} m"
         )
         table = Table(box=None)
-        for column in ("axle", "x [m]", "C [kN/rad]", "steer [-]", "static load [kN]", "[t]"):
+        for column in ("axle", "x [m]", "C [kN/rad]", "steer [-]", "static load [kN]", "[t]", "tires"):
             table.add_column(column, justify="right")
         for i, axle in enumerate(unit.axles):
             load = loads.axles[j][i]
@@ -218,6 +241,7 @@ def check(vehicle: VehicleArg):
                 f"{axle.steer:g}",
                 _fmt(load, 1e-3, 4),
                 _fmt(load, 1 / (1e3 * G), 4),
+                _tire_label(axle),
             )
         console.print(table)
     for k, hitch in enumerate(model.hitches):

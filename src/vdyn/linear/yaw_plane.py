@@ -114,7 +114,12 @@ class YawPlaneModel:
 
     @classmethod
     def from_vehicle(cls, vehicle: Vehicle, locked=None) -> "YawPlaneModel":
-        """Build the model of a validated :class:`~vdyn.params.Vehicle`."""
+        """Build the model of a validated :class:`~vdyn.params.Vehicle`; axles without ``cornering_stiffness``
+        take it from their tire at the static load (:func:`vdyn.tires.with_tire_stiffness`)."""
+        if any(axle.cornering_stiffness is None for unit in vehicle.units for axle in unit.axles):
+            from vdyn.tires.vehicle import with_tire_stiffness
+
+            vehicle = with_tire_stiffness(vehicle)
         units = [
             RigidUnit(
                 mass=unit.mass,

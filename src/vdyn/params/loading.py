@@ -97,7 +97,23 @@ def load_vehicle(path_or_name) -> Vehicle:
         the file, the field path, the value and what is allowed.
     """
     path = resolve_vehicle_path(path_or_name)
-    return vehicle_from_dict(read_yaml(path), source=str(path))
+    data = read_yaml(path)
+    resolve_tire_files(data, path.parent, str(path))
+    return vehicle_from_dict(data, source=str(path))
+
+
+def resolve_tire_files(data, base: Path, source: str) -> None:
+    """Make every axle's ``tire.file`` absolute (relative to ``base``) and check that it exists."""
+    units = data.get("units") if isinstance(data, dict) else None
+    for j, unit in enumerate(units if isinstance(units, list) else []):
+        axles = unit.get("axles") if isinstance(unit, dict) else None
+        for i, axle in enumerate(axles if isinstance(axles, list) else []):
+            tire = axle.get("tire") if isinstance(axle, dict) else None
+            if isinstance(tire, dict) and isinstance(tire.get("file"), str):
+                file = (base / tire["file"]).resolve()
+                if not file.is_file():
+                    raise ParameterError(f"{source}: units[{j}].axles[{i}].tire.file = {tire['file']!r}: no such file")
+                tire["file"] = str(file)
 
 
 def vehicle_from_dict(data, source: str = "vehicle") -> Vehicle:
@@ -140,9 +156,14 @@ def field_path(loc) -> str:
 
 def allowed_keys(loc) -> list[str]:
     """Field names of the schema model found at ``loc`` (a path into :class:`Vehicle`)."""
+    from vdyn.params.tires import SPECS, MagicFormulaSpec
+
     model: type[BaseModel] = Vehicle
     for part in loc:
         if isinstance(part, int):
+            continue
+        if part not in model.model_fields:  # the tag of a tagged union (tire model)
+            model = SPECS.get(part, MagicFormulaSpec)
             continue
         annotation = model.model_fields[part].annotation
         model = next(arg for arg in _flatten(annotation) if isinstance(arg, type) and issubclass(arg, BaseModel))

@@ -7,19 +7,10 @@ positions ``x`` are relative to the unit's centre of gravity, positive forward (
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
-#: Longitudinal positions are limited to this magnitude [m]: larger values are typing errors.
-MAX_POSITION = 50.0
-
-Position = Annotated[float, Field(ge=-MAX_POSITION, le=MAX_POSITION)]
-Positive = Annotated[float, Field(gt=0.0)]
-
-
-class Schema(BaseModel):
-    """Base of every vdyn parameter schema: no unknown keys, no NaN or infinity, frozen."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
+from vdyn.params.base import Position, Positive, Schema
+from vdyn.params.tires import TireSpec
 
 
 class Axle(Schema):
@@ -29,10 +20,17 @@ class Axle(Schema):
     ----------
     x : float
         Axle position relative to the unit's CG, positive forward [m].
-    cornering_stiffness : float
-        Cornering stiffness of the whole axle, all its tires together, positive [N/rad].
+    cornering_stiffness : float, optional
+        Cornering stiffness of the whole axle, all its tires together, positive [N/rad]. If omitted, it is taken
+        from ``tire`` at the static axle load.
     steer : float
         Road-wheel angle of this axle per unit steer input [-]; 0 (the default) for an unsteered axle.
+    tire : tire specification, optional
+        ``{file: x.tir}`` or ``{model: fiala, ...}`` (see :mod:`vdyn.params.tires`).
+    tires_per_side : int
+        1 for single tires, 2 for duals.
+    static_load : float, optional
+        Static vertical load of the whole axle [N]; by default from the masses (lever rule).
     name : str, optional
         Label used in reports.
     track : float, optional
@@ -40,10 +38,24 @@ class Axle(Schema):
     """
 
     x: Position
-    cornering_stiffness: Positive
+    cornering_stiffness: Positive | None = None
     steer: Annotated[float, Field(ge=-10.0, le=10.0)] = 0.0
+    tire: TireSpec | None = None
+    tires_per_side: Literal[1, 2] = 1
+    static_load: Positive | None = None
     name: str | None = None
     track: Annotated[float, Field(gt=0.0, le=5.0)] | None = None
+
+    @model_validator(mode="after")
+    def _stiffness_or_tire(self):
+        if self.cornering_stiffness is None and self.tire is None:
+            raise ValueError("give cornering_stiffness [N/rad] or a tire to take it from")
+        return self
+
+    @property
+    def tire_count(self) -> int:
+        """Number of tires on the axle."""
+        return 2 * self.tires_per_side
 
 
 UnitKind = Literal["car", "truck", "tractor", "semitrailer", "dolly", "full_trailer", "trailer", "bus"]

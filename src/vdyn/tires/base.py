@@ -1,0 +1,82 @@
+"""What every tire model shares: the evaluation output and the interface.
+
+Inputs and outputs follow the MF-Tyre standard's ISO-W axes (see :mod:`vdyn.conventions`): longitudinal slip
+``kappa`` (positive when driving), slip angle ``alpha`` (positive when the contact patch slides to the left, so
+a normal tire gives a negative ``fy``), inclination ``gamma``. Forces [N] and moments [N m] act on the tire at
+the contact point in ISO-W axes.
+"""
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class TireOutput:
+    """Named outputs of one tire evaluation, arrays broadcast to the shape of the inputs.
+
+    Attributes
+    ----------
+    fx, fy, mz, mx, my : ndarray
+        Longitudinal and lateral force [N], aligning, overturning and rolling-resistance moment [N m].
+    trail : ndarray or None
+        Pneumatic trail [m].
+    residual_torque : ndarray or None
+        Residual aligning torque [N m].
+    loaded_radius, effective_radius : ndarray or None
+        Loaded radius and effective rolling radius [m].
+    contact_half_length, contact_half_width : ndarray or None
+        Half length and half width of the contact patch [m].
+    slip_stiffness : ndarray or None
+        Longitudinal slip stiffness ``dFx/dkappa`` at the operating load [N].
+    cornering_stiffness : ndarray or None
+        ``dFy/dalpha`` at the operating load in ISO-W signs [N/rad] (negative for a normal tire).
+    mu_x, mu_y : ndarray or None
+        Peak friction coefficients [-].
+    relaxation_length_x, relaxation_length_y : ndarray or None
+        Relaxation lengths of longitudinal and lateral slip [m].
+    clipped : dict or None
+        Input name to the number of points clipped to the model's validity range.
+    """
+
+    fx: np.ndarray
+    fy: np.ndarray
+    mz: np.ndarray
+    mx: np.ndarray
+    my: np.ndarray
+    trail: np.ndarray | None = None
+    residual_torque: np.ndarray | None = None
+    loaded_radius: np.ndarray | None = None
+    effective_radius: np.ndarray | None = None
+    contact_half_length: np.ndarray | None = None
+    contact_half_width: np.ndarray | None = None
+    slip_stiffness: np.ndarray | None = None
+    cornering_stiffness: np.ndarray | None = None
+    mu_x: np.ndarray | None = None
+    mu_y: np.ndarray | None = None
+    relaxation_length_x: np.ndarray | None = None
+    relaxation_length_y: np.ndarray | None = None
+    clipped: dict | None = None
+
+    def to_dict(self) -> dict:
+        """Outputs that the model defines, as plain Python numbers or lists (for JSON)."""
+        result = {}
+        for item in fields(self):
+            value = getattr(self, item.name)
+            if value is None:
+                continue
+            result[item.name] = value if isinstance(value, dict) else np.asarray(value).tolist()
+        return result
+
+
+class TireModel:
+    """Interface of all tire models: ``evaluate`` broadcasts over numpy arrays and returns a TireOutput."""
+
+    name = "tire"
+
+    def evaluate(self, fz, kappa, alpha, gamma=0.0, vx=None, pressure=None) -> TireOutput:  # pragma: no cover
+        raise NotImplementedError
+
+    def cornering_stiffness(self, fz) -> np.ndarray:
+        """Cornering stiffness in the vehicle convention, positive, at load ``fz`` [N] -> [N/rad]."""
+        return -np.asarray(self.evaluate(fz, 0.0, 0.0).cornering_stiffness)

@@ -1,0 +1,46 @@
+"""Linear tire: forces proportional to slip, optionally saturating on the friction circle ``mu Fz``."""
+
+import numpy as np
+
+from vdyn.tires.base import TireOutput
+
+
+def linear(fz, kappa, alpha, cornering_stiffness, slip_stiffness, mu=None, trail=0.0):
+    """``Fx = Ck kappa``, ``Fy = -Ca alpha`` (ISO-W), ``Mz = -trail Fy``; with ``mu`` the resultant is limited
+    to ``mu Fz`` keeping its direction.
+
+    Parameters
+    ----------
+    fz : array_like
+        Vertical load [N] (only for the saturation).
+    kappa, alpha : array_like
+        Longitudinal slip [-] and slip angle [rad].
+    cornering_stiffness, slip_stiffness : float
+        Positive slip stiffnesses [N/rad] and [N].
+    mu : float, optional
+        Friction coefficient for saturation [-]; None for an unbounded linear tire.
+    trail : float
+        Pneumatic trail [m].
+    """
+    fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
+    fx = slip_stiffness * np.asarray(kappa, dtype=float)
+    fy = -cornering_stiffness * np.asarray(alpha, dtype=float)
+    fx, fy = np.broadcast_arrays(fx, fy)
+    if mu is not None:
+        demand = np.hypot(fx, fy)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            scale = np.where(demand > mu * fz, mu * fz / demand, 1.0)
+        fx, fy = fx * scale, fy * scale
+    shape = np.broadcast_shapes(np.shape(fx), np.shape(fz))
+    fx, fy = np.broadcast_to(fx, shape), np.broadcast_to(fy, shape)
+    zeros = np.zeros(shape)
+    return TireOutput(
+        fx=fx,
+        fy=fy,
+        mz=-trail * fy,
+        mx=zeros,
+        my=zeros,
+        trail=np.full(shape, float(trail)),
+        slip_stiffness=np.full(shape, float(slip_stiffness)),
+        cornering_stiffness=np.full(shape, -float(cornering_stiffness)),
+    )

@@ -1,0 +1,240 @@
+"""The Magic Formula tire bound to a property file: loading, evaluation, writing, closed-form figures."""
+
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from vdyn.errors import TireFileError
+from vdyn.tires.base import TireModel, TireOutput
+from vdyn.tires.magic_formula.coefficients import N_PARAMETERS, PARAMETERS, C
+from vdyn.tires.magic_formula.kernel import CLIP_BITS, N_OUT, Out, mf_batch
+from vdyn.tires.magic_formula.tir import read_tir, write_tir
+
+#: FITTYP values and the Magic Formula version they select.
+VERSIONS = {5: 52, 6: 52, 21: 52, 52: 52, 61: 61, 62: 62}
+
+_OUTPUT_FIELDS = {
+    "trail": Out.TRAIL,
+    "residual_torque": Out.RESIDUAL_TORQUE,
+    "loaded_radius": Out.LOADED_RADIUS,
+    "effective_radius": Out.EFFECTIVE_RADIUS,
+    "contact_half_length": Out.CONTACT_HALF_LENGTH,
+    "contact_half_width": Out.CONTACT_HALF_WIDTH,
+    "slip_stiffness": Out.SLIP_STIFFNESS,
+    "cornering_stiffness": Out.CORNERING_STIFFNESS,
+    "mu_x": Out.MU_X,
+    "mu_y": Out.MU_Y,
+    "relaxation_length_x": Out.RELAXATION_X,
+    "relaxation_length_y": Out.RELAXATION_Y,
+}
+
+
+class MissingCoefficientsWarning(UserWarning):
+    """A property file lacks coefficients; the standard's defaults were used."""
+
+
+class MagicFormulaTire(TireModel):
+    """A Magic Formula tire (MF 5.2 / PAC2002, 6.1, 6.2) from a property file.
+
+    Parameters
+    ----------
+    parameters : dict of str to float
+        Every numeric parameter in SI units (missing ones take the standard's defaults).
+    fittyp : int
+        FITTYP of the file (5, 6, 21: MF 5.2; 61; 62).
+    tyre_side : str
+        ``LEFT`` or ``RIGHT``: the side the tire was measured on.
+    side : str, optional
+        The side it is mounted on; if it differs from ``tyre_side`` the lateral characteristics are mirrored.
+    metadata : dict, optional
+        Text keys of the file, kept for writing.
+    source : str, optional
+        Where the tire came from.
+    """
+
+    name = "magic_formula"
+
+    def __init__(self, parameters, fittyp, tyre_side="LEFT", side=None, metadata=None, source=None, tables=None):
+        if fittyp not in VERSIONS:
+            raise TireFileError(f"{source or 'tire'}: FITTYP = {fittyp} is not supported (supported: 5, 6, 21, 61, 62)")
+        self.fittyp = int(fittyp)
+        self.version = VERSIONS[self.fittyp]
+        self.tyre_side = tyre_side.upper()
+        self.side = (side or self.tyre_side).upper()
+        self.parameters = {name: float(parameters.get(name, item.default)) for name, item in PARAMETERS.items()}
+        self.metadata = dict(metadata or {})
+        self.source = source
+        self.tables = tables or {}
+        self.vector = np.zeros(N_PARAMETERS)
+        self.vector[: len(PARAMETERS)] = list(self.parameters.values())
+        self.vector[C.MIRROR] = -1.0 if self.side != self.tyre_side else 1.0
+        self.vector[C.VERSION] = float(self.version)
+
+    @classmethod
+    def from_file(cls, path, side=None) -> "MagicFormulaTire":
+        """Read a ``.tir`` property file; warns (MissingCoefficientsWarning) listing defaulted coefficients."""
+        tir = read_tir(path)
+        fittyp = tir.number("FITTYP")
+        if fittyp is None:
+            raise TireFileError(f"{path}: FITTYP is missing; the Magic Formula version cannot be told")
+        parameters = {key: entry.value for key, entry in tir.entries.items() if key in PARAMETERS}
+        if "INFLPRES" not in parameters and "NOMPRES" in parameters:
+            parameters["INFLPRES"] = parameters["NOMPRES"]
+        needed = _coefficients_of(VERSIONS.get(int(fittyp), 61))
+        missing = sorted(needed - set(parameters))
+        if missing:
+            warnings.warn(
+                f"{path}: {len(missing)} coefficient(s) missing, standard defaults used: {', '.join(missing)}",
+                MissingCoefficientsWarning,
+                stacklevel=2,
+            )
+        metadata = {
+            key: (int(entry.value) if key == "FITTYP" else entry.value)
+            for key, entry in tir.entries.items()
+            if key not in PARAMETERS
+        }
+        tire = cls(
+            parameters,
+            int(fittyp),
+            str(tir.text("TYRESIDE", "LEFT")),
+            side,
+            metadata,
+            str(path),
+            tir.tables,
+        )
+        tire.missing = missing
+        tire.empty = tir.empty
+        return tire
+
+    def mirrored(self, side) -> "MagicFormulaTire":
+        """The same tire mounted on ``side`` (``LEFT``/``RIGHT``)."""
+        return MagicFormulaTire(
+            self.parameters, self.fittyp, self.tyre_side, side, self.metadata, self.source, self.tables
+        )
+
+    def write(self, path) -> None:
+        """Write the tire as a property file in SI units; reading it back gives identical outputs."""
+        metadata = {**self.metadata, "FITTYP": self.fittyp, "TYRESIDE": self.tyre_side}
+        metadata.setdefault("FILE_TYPE", "tir")
+        metadata.setdefault("FILE_VERSION", 3.0)
+        write_tir(path, self.parameters, metadata, self.tables)
+
+    def evaluate(self, fz, kappa, alpha, gamma=0.0, vx=None, pressure=None, omega=None, full=True) -> TireOutput:
+        """Steady-state forces and moments; inputs broadcast against each other.
+
+        Parameters
+        ----------
+        fz : array_like
+            Vertical load [N].
+        kappa : array_like
+            Longitudinal slip ``-V_sx/|V_x|`` [-].
+        alpha : array_like
+            Slip angle, ISO-W [rad].
+        gamma : array_like
+            Inclination angle [rad].
+        vx : array_like, optional
+            Forward speed of the wheel centre [m/s]; default LONGVL of the file.
+        pressure : array_like, optional
+            Inflation pressure [Pa]; default INFLPRES of the file.
+        omega : array_like, optional
+            Wheel spin velocity [rad/s]; default estimated from ``vx`` and ``kappa``.
+        full : bool
+            Also compute the vertical model, contact patch and relaxation lengths.
+
+        Returns
+        -------
+        TireOutput
+            Forces [N], moments [N m] (ISO-W), and the model's extra outputs; ``clipped`` counts the points
+            clipped to the file's ``[*_RANGE]`` limits.
+        """
+        vx = self.parameters["LONGVL"] if vx is None else vx
+        pressure = 0.0 if pressure is None else pressure
+        omega = 0.0 if omega is None else omega
+        arrays = np.broadcast_arrays(
+            *(np.asarray(value, dtype=float) for value in (fz, kappa, alpha, gamma, vx, pressure, omega))
+        )
+        shape = arrays[0].shape
+        flat = [np.ascontiguousarray(array.ravel()) for array in arrays]
+        out = np.empty((flat[0].size, N_OUT))
+        mf_batch(self.vector, *flat, bool(full), out)
+        columns = {name: out[:, index].reshape(shape) for name, index in _OUTPUT_FIELDS.items()}
+        if not full:
+            for name in ("loaded_radius", "effective_radius", "contact_half_length", "contact_half_width"):
+                columns[name] = None
+            columns["relaxation_length_x"] = columns["relaxation_length_y"] = None
+        bits = out[:, Out.CLIPPED].astype(np.int64)
+        clipped = {name: int(np.count_nonzero(bits & bit)) for name, bit in CLIP_BITS.items()}
+        return TireOutput(
+            fx=out[:, Out.FX].reshape(shape),
+            fy=out[:, Out.FY].reshape(shape),
+            mz=out[:, Out.MZ].reshape(shape),
+            mx=out[:, Out.MX].reshape(shape),
+            my=out[:, Out.MY].reshape(shape),
+            clipped={name: count for name, count in clipped.items() if count},
+            **columns,
+        )
+
+    # --- closed forms of the standard at zero camber (for checks and reports) -------------------------------
+
+    def _increments(self, fz, pressure=None):
+        p = self.parameters
+        fz0p = p["LFZO"] * p["FNOMIN"]
+        press = p["INFLPRES"] if pressure is None else pressure
+        return (np.asarray(fz, float) - fz0p) / fz0p, (press - p["NOMPRES"]) / p["NOMPRES"], fz0p
+
+    def cornering_stiffness_closed_form(self, fz, pressure=None):
+        """``K_ya = PKY1 Fz0' (1 + PPY1 dpi) sin(PKY4 atan(Fz / ((PKY2) (1 + PPY2 dpi) Fz0'))) LKY`` (4.E25) at
+        zero camber, ISO-W sign [N/rad]."""
+        p = self.parameters
+        _, dpi, fz0p = self._increments(fz, pressure)
+        ratio = np.asarray(fz, float) / fz0p / (p["PKY2"] * (1 + p["PPY2"] * dpi))
+        return p["PKY1"] * fz0p * (1 + p["PPY1"] * dpi) * np.sin(p["PKY4"] * np.arctan(ratio)) * p["LKY"]
+
+    def slip_stiffness_closed_form(self, fz, pressure=None):
+        """``K_xk = Fz (PKX1 + PKX2 dfz) exp(PKX3 dfz) (1 + PPX1 dpi + PPX2 dpi^2) LKX`` (4.E15) [N]."""
+        p = self.parameters
+        dfz, dpi, _ = self._increments(fz, pressure)
+        return (
+            np.asarray(fz, float)
+            * (p["PKX1"] + p["PKX2"] * dfz)
+            * np.exp(p["PKX3"] * dfz)
+            * (1 + p["PPX1"] * dpi + p["PPX2"] * dpi**2)
+            * p["LKX"]
+        )
+
+    def friction_closed_form(self, fz, pressure=None):
+        """Peak friction ``(mu_x, mu_y)`` at zero camber (4.E13, 4.E23) [-]."""
+        p = self.parameters
+        dfz, dpi, _ = self._increments(fz, pressure)
+        mu_x = (p["PDX1"] + p["PDX2"] * dfz) * (1 + p["PPX3"] * dpi + p["PPX4"] * dpi**2) * p["LMUX"]
+        mu_y = (p["PDY1"] + p["PDY2"] * dfz) * (1 + p["PPY3"] * dpi + p["PPY4"] * dpi**2) * p["LMUY"]
+        return mu_x, mu_y
+
+
+def _coefficients_of(version) -> set:
+    """Names a file of ``version`` is expected to give (sections the equations read)."""
+    sections = {
+        "LONGITUDINAL_COEFFICIENTS",
+        "LATERAL_COEFFICIENTS",
+        "ALIGNING_COEFFICIENTS",
+        "SCALING_COEFFICIENTS",
+        "VERTICAL_FORCE_RANGE",
+    }
+    skip_52 = {"PDX3", "PPX1", "PPX2", "PPX3", "PPX4", "PEY5", "PKY4", "PKY5", "PKY6", "PKY7", "PPY1", "PPY2",
+               "PPY3", "PPY4", "PPY5", "QBZ6", "QDZ10", "QDZ11", "PPZ1", "PPZ2", "LKYC", "LKZC", "LMUV", "LMP",
+               "LVMX", "RBY4", "RBX3"}  # fmt: skip
+    only_52 = {"PHY3", "PTX1", "PTX2", "PTX3", "PTY1", "PTY2", "LSGKP", "LSGAL", "LGAX", "LGAY", "LGAZ"}
+    names = {name for name, item in PARAMETERS.items() if item.section in sections}
+    names -= {"LGYR", "LMUV"}
+    if version == 52:
+        return names - skip_52
+    return names - only_52
+
+
+def load(path, side=None) -> MagicFormulaTire:
+    """Load a tire property file (``.tir``); see :meth:`MagicFormulaTire.from_file`."""
+    path = Path(path)
+    if not path.is_file():
+        raise TireFileError(f"{path}: no such tire property file")
+    return MagicFormulaTire.from_file(path, side)
