@@ -25,7 +25,8 @@ app = typer.Typer(
         "Describe a vehicle in a YAML file (or pick a bundled one with `vdyn vehicles`), check it with "
         "`vdyn check`, and see how it handles with `vdyn analyze`: understeer gradient, characteristic and "
         "critical speed, yaw-rate gains, natural frequency and damping, step-response metrics, and for "
-        "tractor-semitrailers and A-doubles the jackknife / sway onset."
+        "tractor-semitrailers and A-doubles the jackknife / sway onset. `vdyn tire` reads Magic Formula "
+        "property files: coefficients and their check, curves, point evaluation."
     ),
     no_args_is_help=True,
     add_completion=False,
@@ -250,6 +251,168 @@ def check(vehicle: VehicleArg):
             f"{hitch.x_trailing:+.3f} m on unit {k + 2}; static load {_fmt(loads.hitches[k], 1e-3, 4)} kN"
         )
     console.print(f"effective wheelbase (steady turning, lead unit): {handling.effective_wheelbase:.4f} m")
+
+
+tire_app = typer.Typer(
+    help="Magic Formula tires from .tir property files: coefficients, curves, point evaluation.",
+    no_args_is_help=True,
+)
+app.add_typer(tire_app, name="tire")
+TireFileArg = Annotated[Path, typer.Argument(help="Tire property file (.tir, TNO/ADAMS FILE_VERSION 3).")]
+
+
+def _load_tire(path):
+    """Load a tire, turning the missing-coefficient warning into a note on stderr."""
+    import warnings
+
+    from vdyn.tires import MissingCoefficientsWarning, load
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", MissingCoefficientsWarning)
+        tire = load(path)
+    for warning in caught:
+        error_console.print(f"[yellow]note:[/] {escape(str(warning.message))}", highlight=False)
+    return tire
+
+
+def parse_numbers(text: str, option: str) -> list[float]:
+    """``"0,0.05,0.1"`` -> floats; a clear error names the option."""
+    from vdyn.errors import ParameterError
+
+    try:
+        values = [float(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise ParameterError(f"{option} {text!r}: give comma-separated numbers") from None
+    if not values:
+        raise ParameterError(f"{option}: give at least one number")
+    return values
+
+
+@tire_app.command("info")
+@user_errors
+def tire_info(file: TireFileArg):
+    """Model version, dimensions, stiffness and friction at nominal load, and the coefficient check."""
+    from vdyn.tires import check_coefficients, cornering_stiffness_at_load
+
+    tire = _load_tire(file)
+    p = tire.parameters
+    fz0 = p["FNOMIN"]
+    out = tire.evaluate(fz0, 0.0, 0.0)
+    table = Table(show_header=False, box=None)
+    table.add_row("file", str(file))
+    table.add_row("model", f"Magic Formula {tire.version / 10:.1f} (FITTYP {tire.fittyp}), measured {tire.tyre_side}")
+    table.add_row(
+        "dimensions",
+        f"R0 {p['UNLOADED_RADIUS']:.4g} m, width {p['WIDTH']:.4g} m, aspect ratio {p['ASPECT_RATIO']:.3g}, "
+        f"rim radius {p['RIM_RADIUS']:.4g} m",
+    )
+    table.add_row("nominal load FNOMIN", f"{fz0:.5g} N")
+    table.add_row("pressure", f"{p['INFLPRES'] / 1e5:.4g} bar (nominal {p['NOMPRES'] / 1e5:.4g} bar)")
+    table.add_row("reference speed LONGVL", f"{p['LONGVL']:.4g} m/s")
+    stiffness = cornering_stiffness_at_load(tire, fz0)
+    table.add_row(
+        "cornering stiffness",
+        f"{stiffness:.6g} N/rad = {stiffness * DEG:.5g} N/deg at zero slip "
+        f"(Kya = {float(out.cornering_stiffness):.6g} N/rad, ISO-W)",
+    )
+    table.add_row("slip stiffness Kxk", f"{float(out.slip_stiffness):.6g} N")
+    table.add_row("peak friction", f"mu_x {float(out.mu_x):.4g}, mu_y {float(out.mu_y):.4g}")
+    table.add_row(
+        "loaded radius",
+        f"{float(out.loaded_radius):.4g} m, effective rolling radius {float(out.effective_radius):.4g} m",
+    )
+    table.add_row(
+        "relaxation lengths",
+        f"{float(out.relaxation_length_x):.4g} m (long.), {float(out.relaxation_length_y):.4g} m (lat.)",
+    )
+    console.print(table)
+    findings = check_coefficients(tire)
+    if findings:
+        console.print(f"[bold yellow]coefficient check: {len(findings)} finding(s)[/]")
+        for finding in findings:
+            console.print(f"  - {escape(str(finding))}", highlight=False)
+    else:
+        console.print("[green]coefficient check: no findings[/]")
+
+
+@tire_app.command("plot")
+@user_errors
+def tire_plot(
+    file: TireFileArg,
+    fz: Annotated[str | None, typer.Option(help="Comma-separated loads [N]; default 0.5, 1, 1.5 x FNOMIN.")] = None,
+    out: Annotated[Path, typer.Option(help="Directory for the PNGs.")] = Path("tire_plots"),
+):
+    """PNGs: Fy-alpha, Fx-kappa and Mz-alpha at several loads, combined-slip envelopes, Mz-Fy."""
+    from vdyn.plots.tires import write_tire_plots
+
+    tire = _load_tire(file)
+    fz0 = tire.parameters["FNOMIN"]
+    loads = parse_numbers(fz, "--fz") if fz else [0.5 * fz0, fz0, 1.5 * fz0]
+    paths = write_tire_plots(tire, loads, out, label=file.stem)
+    console.print(f"wrote {len(paths)} plots to {out}: " + ", ".join(path.name for path in paths))
+
+
+@tire_app.command("eval")
+@user_errors
+def tire_eval(
+    file: TireFileArg,
+    fz: Annotated[str, typer.Option(help="Vertical load(s) [N], comma-separated.")],
+    kappa: Annotated[str, typer.Option(help="Longitudinal slip(s) [-].")] = "0",
+    alpha: Annotated[str, typer.Option(help="Slip angle(s), ISO-W [rad, or deg with --deg].")] = "0",
+    gamma: Annotated[str, typer.Option(help="Inclination angle(s) [rad, or deg with --deg].")] = "0",
+    vx: Annotated[float | None, typer.Option(help="Forward speed [m/s]; default LONGVL.")] = None,
+    deg: Annotated[bool, typer.Option("--deg", help="Angles given in degrees.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON (SI units).")] = False,
+):
+    """Evaluate forces and moments at given operating points (lists broadcast against each other)."""
+    import numpy as np
+
+    tire = _load_tire(file)
+    scale = DEG if deg else 1.0
+    try:
+        inputs = np.broadcast_arrays(
+            np.array(parse_numbers(fz, "--fz")),
+            np.array(parse_numbers(kappa, "--kappa")),
+            np.array(parse_numbers(alpha, "--alpha")) * scale,
+            np.array(parse_numbers(gamma, "--gamma")) * scale,
+        )
+    except ValueError:
+        from vdyn.errors import ParameterError
+
+        raise ParameterError("--fz, --kappa, --alpha, --gamma: lists must have equal lengths or length 1") from None
+    result = tire.evaluate(*inputs, vx=vx)
+    if as_json:
+        data = {
+            "inputs": {
+                name: values.tolist() for name, values in zip(("fz", "kappa", "alpha", "gamma"), inputs, strict=True)
+            }
+        }
+        print(json.dumps(data | result.to_dict(), indent=2))
+        return
+    table = Table(title=f"{file.name} (ISO-W axes)")
+    for column in (
+        "Fz [N]",
+        "kappa",
+        "alpha [deg]",
+        "gamma [deg]",
+        "Fx [N]",
+        "Fy [N]",
+        "Mz [N m]",
+        "Mx [N m]",
+        "My [N m]",
+    ):
+        table.add_column(column, justify="right")
+    for k in range(inputs[0].size):
+        table.add_row(
+            f"{inputs[0][k]:.6g}",
+            f"{inputs[1][k]:.4g}",
+            f"{inputs[2][k] / DEG:.4g}",
+            f"{inputs[3][k] / DEG:.4g}",
+            *(f"{getattr(result, name)[k]:.6g}" for name in ("fx", "fy", "mz", "mx", "my")),
+        )
+    console.print(table)
+    if result.clipped:
+        console.print(f"[yellow]note:[/] clipped to the file's ranges: {result.clipped}")
 
 
 def main():  # pragma: no cover - console entry point alias

@@ -14,16 +14,8 @@ from vdyn.linear import (
     step_response,
     yaw_plane_model,
 )
+from vdyn.plots import pyplot
 from vdyn.units import DEG, G, mps_to_kph
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _speed_grid(max_speed, points=200):
@@ -32,7 +24,7 @@ def _speed_grid(max_speed, points=200):
 
 def plot_gains(vehicle, max_speed=50.0):
     """Steady-state yaw-rate, lateral-acceleration and side-slip gains against speed up to ``max_speed`` [m/s]."""
-    plt = _pyplot()
+    plt = pyplot()
     speed = _speed_grid(max_speed)
     gains = steady_state_handling(yaw_plane_model(vehicle)).gains(speed)
     figure, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 8))
@@ -60,7 +52,7 @@ def plot_gains(vehicle, max_speed=50.0):
 
 def plot_root_locus(vehicle, max_speed=50.0):
     """Eigenvalues of the linear model as the speed rises to ``max_speed`` [m/s], coloured by speed."""
-    plt = _pyplot()
+    plt = pyplot()
     model = yaw_plane_model(vehicle)
     speed = _speed_grid(max_speed, 150)
     values = np.array([model.eigenvalues(u) for u in speed])
@@ -81,7 +73,7 @@ def plot_root_locus(vehicle, max_speed=50.0):
 
 def plot_bode(vehicle, speeds, outputs=("yaw_rate", "lateral_acceleration")):
     """Gain and phase of the outputs against frequency (0.05 to 5 Hz) at each of ``speeds`` [m/s]."""
-    plt = _pyplot()
+    plt = pyplot()
     model = yaw_plane_model(vehicle)
     frequency = np.logspace(np.log10(0.05), np.log10(5.0), 300)
     figure, axes = plt.subplots(2, len(outputs), sharex=True, figsize=(5 * len(outputs), 7), squeeze=False)
@@ -105,7 +97,7 @@ def plot_bode(vehicle, speeds, outputs=("yaw_rate", "lateral_acceleration")):
 
 def plot_step(vehicle, speeds, outputs=("yaw_rate", "lateral_acceleration")):
     """Ideal-step responses normalised by their steady state, at each stable speed of ``speeds`` [m/s]."""
-    plt = _pyplot()
+    plt = pyplot()
     model = yaw_plane_model(vehicle)
     figure, axes = plt.subplots(len(outputs), 1, sharex=True, figsize=(7, 3.2 * len(outputs)), squeeze=False)
     for speed in speeds:
@@ -134,7 +126,7 @@ def plot_step(vehicle, speeds, outputs=("yaw_rate", "lateral_acceleration")):
 
 def plot_stability(vehicle, max_speed=60.0):
     """Real parts of all eigenvalues against speed, with the critical speed marked."""
-    plt = _pyplot()
+    plt = pyplot()
     model = yaw_plane_model(vehicle)
     speed = _speed_grid(max_speed, 300)
     values = np.array([model.eigenvalues(u) for u in speed])
@@ -163,7 +155,7 @@ def plot_stability(vehicle, max_speed=60.0):
 
 def write_linear_plots(vehicle, speeds, directory) -> list[Path]:
     """Write the linear-analysis PNGs of a vehicle into ``directory``; returns the paths written."""
-    plt = _pyplot()
+    plt = pyplot()
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     top = max(max(speeds) * 1.25, 40.0)

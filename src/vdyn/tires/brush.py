@@ -17,12 +17,6 @@ import numpy as np
 from vdyn.tires.base import TireOutput
 
 
-def theoretical_slip(kappa, alpha):
-    """Theoretical slips ``(sigma_x, sigma_y)`` [-] from ``kappa`` [-] and ``alpha`` [rad] (ISO-W)."""
-    kappa = np.asarray(kappa, dtype=float)
-    return kappa / (1.0 + kappa), np.tan(alpha) / (1.0 + kappa)
-
-
 def brush_forces(fz, kappa, alpha, slip_stiffness, cornering_stiffness, mu_x, mu_y, half_length):
     """Combined-slip forces and aligning moment of the brush model.
 
@@ -45,8 +39,9 @@ def brush_forces(fz, kappa, alpha, slip_stiffness, cornering_stiffness, mu_x, mu
         Forces [N], aligning moment [N m], pneumatic trail [m].
     """
     fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
-    sigma_x, sigma_y = theoretical_slip(kappa, alpha)
-    demand_x, demand_y = slip_stiffness * sigma_x, cornering_stiffness * sigma_y
+    kappa = np.asarray(kappa, dtype=float)
+    # stiffness-weighted slip without the 1/(1 + kappa) factor: finite for a locked wheel (kappa = -1)
+    demand_x, demand_y = slip_stiffness * kappa, cornering_stiffness * np.tan(alpha)
     demand = np.hypot(demand_x, demand_y)
     with np.errstate(divide="ignore", invalid="ignore"):
         direction_x = np.where(demand > 0, demand_x / demand, 0.0)
@@ -54,7 +49,7 @@ def brush_forces(fz, kappa, alpha, slip_stiffness, cornering_stiffness, mu_x, mu
         mu = np.where(
             demand > 0, 1.0 / np.hypot(direction_x / mu_x, direction_y / mu_y), np.minimum(mu_x, mu_y) + 0 * demand
         )
-        psi = np.where(fz > 0, demand / (3.0 * mu * fz), np.inf)
+        psi = np.where(fz > 0, demand / (3.0 * mu * fz * np.abs(1.0 + kappa)), np.inf)
     adhesion = np.clip(1.0 - psi, 0.0, 1.0)
     force = mu * fz * (1.0 - adhesion**3)
     moment = mu * fz * half_length * np.minimum(psi, 1.0) * adhesion**3

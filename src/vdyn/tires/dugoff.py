@@ -39,11 +39,14 @@ def dugoff(fz, kappa, alpha, cornering_stiffness, slip_stiffness, mu, friction_r
     sliding = np.abs(vx) * np.hypot(kappa, tan_alpha)
     mu_eff = np.maximum(mu * (1.0 - friction_reduction * sliding), 0.0)
     demand = np.hypot(slip_stiffness * kappa, cornering_stiffness * tan_alpha)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        lam = np.where(demand > 0, mu_eff * fz * (1.0 + kappa) / (2.0 * demand), np.inf)
-    factor = np.where(lam < 1.0, (2.0 - lam) * lam, 1.0)
-    fx = slip_stiffness * kappa / (1.0 + kappa) * factor
-    fy = -cornering_stiffness * tan_alpha / (1.0 + kappa) * factor
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        lam = np.where(demand > 0, mu_eff * fz * np.abs(1.0 + kappa) / (2.0 * demand), np.inf)
+        # below lambda = 1 the 1/(1 + kappa) of the slips cancels: finite for a locked wheel
+        sliding = np.where(demand > 0, mu_eff * fz * (2.0 - lam) / (2.0 * demand), 0.0)
+        fx = np.where(lam < 1.0, slip_stiffness * kappa * sliding, slip_stiffness * kappa / (1.0 + kappa))
+        fy = np.where(
+            lam < 1.0, -cornering_stiffness * tan_alpha * sliding, -cornering_stiffness * tan_alpha / (1.0 + kappa)
+        )
     shape = np.shape(fx)
     zeros = np.zeros(shape)
     return TireOutput(

@@ -13,7 +13,7 @@ from vdyn.tires.magic_formula import load
 from vdyn.tires.models import AnalyticalTire
 
 #: Slip-angle step of the central difference that gives the cornering stiffness at zero slip [rad].
-SLIP_STEP = 1e-4
+SLIP_STEP = 1e-7
 
 
 @lru_cache(maxsize=64)

@@ -45,7 +45,7 @@ N_OUT = len(Out)
 CLIP_BITS = {"fz": 1, "kappa": 2, "alpha": 4, "gamma": 8, "pressure": 16}
 
 EPS = 1e-6  # Pacejka (4.E6a)
-JIT = {"cache": True, "error_model": "numpy"}
+JIT = {"cache": True, "error_model": "numpy", "fastmath": {"nsz", "arcp", "contract", "afn", "reassoc"}}
 
 
 @njit(**JIT)
@@ -58,6 +58,12 @@ def _magic(b, c, d, e, x):
     """The Magic Formula ``D sin(C atan(B x - E (B x - atan(B x))))``."""
     bx = b * x
     return d * math.sin(c * math.atan(bx - e * (bx - math.atan(bx))))
+
+
+@njit(**JIT)
+def _cos_atan(x):
+    """``cos(atan(x))`` without the trigonometry."""
+    return 1.0 / math.sqrt(1.0 + x * x)
 
 
 @njit(**JIT)
@@ -153,7 +159,7 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     if vxlow > 0.0 and abs(vx) <= vxlow:
         kappa *= abs(vx) / vxlow
         smooth = 1.0 - 0.5 * (1.0 + math.cos(math.pi * vx / vxlow))
-    speed_sum = abs(vx) + abs(math.tan(alpha) * vx)
+    speed_sum = abs(vx) + abs(math.tan(alpha) * vx)  # before clipping: the low-speed reduction of alpha
     if vxlow > 0.0 and speed_sum < vxlow:
         alpha *= speed_sum / vxlow
     if alpha < p[C.ALPMIN] or alpha > p[C.ALPMAX]:
@@ -180,15 +186,15 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     dfz = (fz - fz0p) / fz0p
     dpi = (press - p[C.NOMPRES]) / p[C.NOMPRES]
     sign_vx = _sign(vx)
-    alpha_s = math.tan(alpha) * sign_vx
+    tan_alpha = math.tan(alpha)
+    alpha_s = tan_alpha * sign_vx
     gamma_s = math.sin(gamma)
     gamma_y = gamma_s * p[C.LGAY] if mf52 else gamma_s
     gamma_z = gamma_s * p[C.LGAZ] if mf52 else gamma_s
     gamma_x = gamma * p[C.LGAX] if mf52 else gamma
-    vsy = math.tan(alpha) * abs(vx)
+    vsy = tan_alpha * abs(vx)
     slip_speed = math.sqrt((kappa * vx) ** 2 + vsy**2)
-    vc = math.sqrt(vx**2 + vsy**2)
-    alpha_p = math.acos(min(max(vx / (vc + EPS), -1.0), 1.0))
+    cos_alpha_p = min(max(vx / (math.sqrt(vx**2 + vsy**2) + EPS), -1.0), 1.0)  # cos(alpha'), (4.E6)
     lmux = p[C.LMUX] / (1.0 + p[C.LMUV] * slip_speed / v0)
     lmuy = p[C.LMUY] / (1.0 + p[C.LMUV] * slip_speed / v0)
 
@@ -241,16 +247,22 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
 
     # --- combined slip (4.E50-4.E67) ------------------------------------------------------------------------
     exa = min(p[C.REX1] + p[C.REX2] * dfz, 1.0)
-    bxa = (p[C.RBX1] + p[C.RBX3] * gamma_s**2) * math.cos(math.atan(p[C.RBX2] * kappa)) * p[C.LXAL]
+    bxa = (p[C.RBX1] + p[C.RBX3] * gamma_s**2) * _cos_atan(p[C.RBX2] * kappa) * p[C.LXAL]
     shxa = p[C.RHX1]
-    fx = fx0 * _weight(bxa, p[C.RCX1], exa, alpha_s + shxa) / _weight(bxa, p[C.RCX1], exa, shxa)
+    fx = fx0 * _weight(bxa, p[C.RCX1], exa, alpha_s + shxa)
+    if shxa != 0.0:
+        fx /= _weight(bxa, p[C.RCX1], exa, shxa)
 
-    dvyk = muy * fz * (p[C.RVY1] + p[C.RVY2] * dfz + p[C.RVY3] * gamma_s) * math.cos(math.atan(p[C.RVY4] * alpha_s))
-    svyk = dvyk * math.sin(p[C.RVY5] * math.atan(p[C.RVY6] * kappa)) * p[C.LVYKA] * smooth
+    dvyk = muy * fz * (p[C.RVY1] + p[C.RVY2] * dfz + p[C.RVY3] * gamma_s) * _cos_atan(p[C.RVY4] * alpha_s)
+    svyk = 0.0
+    if dvyk != 0.0 and kappa != 0.0:
+        svyk = dvyk * math.sin(p[C.RVY5] * math.atan(p[C.RVY6] * kappa)) * p[C.LVYKA] * smooth
     shyk = p[C.RHY1] + p[C.RHY2] * dfz
     eyk = min(p[C.REY1] + p[C.REY2] * dfz, 1.0)
-    byk = (p[C.RBY1] + p[C.RBY4] * gamma_s**2) * math.cos(math.atan(p[C.RBY2] * (alpha_s - p[C.RBY3]))) * p[C.LYKA]
-    gyk = _weight(byk, p[C.RCY1], eyk, kappa + shyk) / _weight(byk, p[C.RCY1], eyk, shyk)
+    byk = (p[C.RBY1] + p[C.RBY4] * gamma_s**2) * _cos_atan(p[C.RBY2] * (alpha_s - p[C.RBY3])) * p[C.LYKA]
+    gyk = _weight(byk, p[C.RCY1], eyk, kappa + shyk)
+    if shyk != 0.0:
+        gyk /= _weight(byk, p[C.RCY1], eyk, shyk)
     fy = gyk * fy0 + svyk
 
     # --- aligning moment (4.E31-4.E49, 4.E71-4.E78; Besselink A54-A60) ----------------------------------------
@@ -276,10 +288,12 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     alpha_r_eq = math.atan(math.sqrt(math.tan(alpha_r) ** 2 + slip_ratio)) * _sign(alpha_r)
     alpha_t_eq = math.atan(math.sqrt(math.tan(alpha_t) ** 2 + slip_ratio)) * _sign(alpha_t)
     arm = r0 * (p[C.SSZ1] + p[C.SSZ2] * fy / fz0 + (p[C.SSZ3] + p[C.SSZ4] * dfz) * gamma) * p[C.LS]
-    residual = dr * math.cos(math.atan(br * alpha_r_eq)) * smooth
-    trail = dt * _weight(bt, ct, et, alpha_t_eq) * math.cos(alpha_p) * p[C.LFZO] * smooth
+    residual = dr * _cos_atan(br * alpha_r_eq) * smooth
+    trail = dt * _weight(bt, ct, et, alpha_t_eq) * cos_alpha_p * p[C.LFZO] * smooth
     if mf52:
         mz = -trail * (fy - svyk) + residual + arm * fx
+    elif gamma_y == 0.0 and smooth == 1.0:  # Fy0 is already the zero-camber curve
+        mz = -trail * gyk * fy0 + residual + arm * fx
     else:  # Fy' = Gyk Fy0(gamma = 0)
         kya_0 = p[C.PKY1] * fz0p * pressure_ky * p[C.LKY]
         kya_0 *= math.sin(p[C.PKY4] * math.atan((fz / fz0p) / (p[C.PKY2] * (1.0 + p[C.PPY2] * dpi))))
@@ -293,15 +307,17 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
 
     # --- overturning moment (TNO manual, Besselink eq. 49) -------------------------------------------------
     fz_mx = fz * (fz / p[C.FZMIN]) ** 2 if fz < p[C.FZMIN] else fz
-    mx = r0 * fz_mx * p[C.LMX] * (
-        p[C.QSX1] * p[C.LVMX]
-        - p[C.QSX2] * gamma * (1.0 + p[C.PPMX1] * dpi)
-        + p[C.QSX3] * fy / fz0
-        + p[C.QSX4]
-        * math.cos(p[C.QSX5] * math.atan((p[C.QSX6] * fz_mx / fz0) ** 2))
-        * math.sin(p[C.QSX7] * gamma + p[C.QSX8] * math.atan(p[C.QSX9] * fy / fz0))
-        + p[C.QSX10] * math.atan(p[C.QSX11] * fz_mx / fz0) * gamma
-    ) + r0 * p[C.LMX] * (fy * (p[C.QSX13] + p[C.QSX14] * abs(gamma)) - fz_mx * p[C.QSX12] * gamma * abs(gamma))
+    mx_terms = p[C.QSX1] * p[C.LVMX] - p[C.QSX2] * gamma * (1.0 + p[C.PPMX1] * dpi) + p[C.QSX3] * fy / fz0
+    if p[C.QSX4] != 0.0:
+        mx_terms += (
+            p[C.QSX4]
+            * math.cos(p[C.QSX5] * math.atan((p[C.QSX6] * fz_mx / fz0) ** 2))
+            * math.sin(p[C.QSX7] * gamma + p[C.QSX8] * math.atan(p[C.QSX9] * fy / fz0))
+        )
+    if p[C.QSX10] != 0.0 and gamma != 0.0:
+        mx_terms += p[C.QSX10] * math.atan(p[C.QSX11] * fz_mx / fz0) * gamma
+    mx = r0 * fz_mx * p[C.LMX] * mx_terms
+    mx += r0 * p[C.LMX] * (fy * (p[C.QSX13] + p[C.QSX14] * abs(gamma)) - fz_mx * p[C.QSX12] * gamma * abs(gamma))
 
     # --- rolling resistance (Besselink A48; MF 5.2 manual) -----------------------------------------------------
     fz_my = raw_fz * (raw_fz / p[C.FZMIN]) if raw_fz < p[C.FZMIN] else raw_fz
@@ -310,7 +326,9 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
         my = -r0 * fz_my * p[C.LMY] * speed_terms
     else:
         my = -r0 * fz0 * p[C.LMY] * (speed_terms + (p[C.QSY5] + p[C.QSY6] * fz_my / fz0) * gamma**2)
-        my *= (fz_my / fz0) ** p[C.QSY7] * (press / p[C.NOMPRES]) ** p[C.QSY8]
+        my *= (fz_my / fz0) ** p[C.QSY7]
+        if press != p[C.NOMPRES]:
+            my *= (press / p[C.NOMPRES]) ** p[C.QSY8]
     if vx == 0.0:
         my = 0.0
     else:

@@ -226,7 +226,7 @@ def _coefficients_of(version) -> set:
                "LVMX", "RBY4", "RBX3"}  # fmt: skip
     only_52 = {"PHY3", "PTX1", "PTX2", "PTX3", "PTY1", "PTY2", "LSGKP", "LSGAL", "LGAX", "LGAY", "LGAZ"}
     names = {name for name, item in PARAMETERS.items() if item.section in sections}
-    names -= {"LGYR", "LMUV"}
+    names -= {"LGYR", "LMUV", "QTZ1"}
     if version == 52:
         return names - skip_52
     return names - only_52
