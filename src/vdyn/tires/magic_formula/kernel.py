@@ -159,11 +159,14 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     if vxlow > 0.0 and abs(vx) <= vxlow:
         kappa *= abs(vx) / vxlow
         smooth = 1.0 - 0.5 * (1.0 + math.cos(math.pi * vx / vxlow))
-    speed_sum = abs(vx) + abs(math.tan(alpha) * vx)  # before clipping: the low-speed reduction of alpha
-    if vxlow > 0.0 and speed_sum < vxlow:
+    tan_alpha = math.tan(alpha)
+    speed_sum = abs(vx) + abs(tan_alpha * vx)
+    if vxlow > 0.0 and speed_sum < vxlow:  # low-speed reduction of the slip angle
         alpha *= speed_sum / vxlow
+        tan_alpha = math.tan(alpha)
     if alpha < p[C.ALPMIN] or alpha > p[C.ALPMAX]:
         alpha = min(max(alpha, p[C.ALPMIN]), p[C.ALPMAX])
+        tan_alpha = math.tan(alpha)
         clipped += 4.0
     if gamma < p[C.CAMMIN] or gamma > p[C.CAMMAX]:
         gamma = min(max(gamma, p[C.CAMMIN]), p[C.CAMMAX])
@@ -186,7 +189,6 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     dfz = (fz - fz0p) / fz0p
     dpi = (press - p[C.NOMPRES]) / p[C.NOMPRES]
     sign_vx = _sign(vx)
-    tan_alpha = math.tan(alpha)
     alpha_s = tan_alpha * sign_vx
     gamma_s = math.sin(gamma)
     gamma_y = gamma_s * p[C.LGAY] if mf52 else gamma_s
