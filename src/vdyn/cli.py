@@ -258,7 +258,9 @@ tire_app = typer.Typer(
     no_args_is_help=True,
 )
 app.add_typer(tire_app, name="tire")
-TireFileArg = Annotated[Path, typer.Argument(help="Tire property file (.tir, TNO/ADAMS FILE_VERSION 3).")]
+TireFileArg = Annotated[
+    Path, typer.Argument(help="Tire property file (.tir, TNO/ADAMS FILE_VERSION 3) or bundled tire.")
+]
 
 
 def _load_tire(path):

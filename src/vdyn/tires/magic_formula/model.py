@@ -1,6 +1,7 @@
 """The Magic Formula tire bound to a property file: loading, evaluation, writing, closed-form figures."""
 
 import warnings
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -232,9 +233,18 @@ def _coefficients_of(version) -> set:
     return names - only_52
 
 
+def bundled_tires() -> dict[str, Path]:
+    """Names and paths of the tire property files shipped with vdyn."""
+    library = resources.files("vdyn.params") / "library" / "tires"
+    return {Path(entry.name).stem: Path(str(entry)) for entry in library.iterdir() if entry.name.endswith(".tir")}
+
+
 def load(path, side=None) -> MagicFormulaTire:
-    """Load a tire property file (``.tir``); see :meth:`MagicFormulaTire.from_file`."""
+    """Load a tire property file (``.tir``) or a bundled tire by name; see :meth:`MagicFormulaTire.from_file`."""
     path = Path(path)
     if not path.is_file():
-        raise TireFileError(f"{path}: no such tire property file")
+        bundled = bundled_tires()
+        if path.suffix or str(path) not in bundled:
+            raise TireFileError(f"{path}: no such tire property file (bundled tires: {', '.join(sorted(bundled))})")
+        path = bundled[str(path)]
     return MagicFormulaTire.from_file(path, side)
