@@ -12,7 +12,7 @@ from vdyn.errors import TireFileError
 from vdyn.tires import MissingCoefficientsWarning, load
 from vdyn.tires.magic_formula.tir import read_tir
 
-from .conftest import ALL_FILES, REFERENCE, reference_tire
+from .conftest import ALL_FILES, reference_tire
 
 EXPECTED_VERSION = {
     "MagicFormula52_Parameters.tir": 52,
@@ -163,5 +163,5 @@ def test_quoted_strings_round_trip(tmp_path_factory, text):
     assert read_tir(path).entries["PROPERTY_FILE_FORMAT"].value == text
 
 
-def test_reference_directory_is_present():
-    assert (REFERENCE / "MagicFormula61_Parameters.tir").is_file()
+def test_all_reference_files_are_seen():
+    assert len(ALL_FILES) >= 9
