@@ -65,15 +65,25 @@ def user_errors(command):
     return wrapper
 
 
-def parse_speeds(text: str, unit: SpeedUnit) -> list[float]:
-    """``"60,80,100"`` in ``unit`` -> speeds [m/s]."""
+def parse_numbers(text: str, option: str) -> list[float]:
+    """``"0,0.05,0.1"`` -> floats; a clear error names the option."""
     from vdyn.errors import ParameterError
 
     try:
         values = [float(part) for part in text.split(",") if part.strip()]
     except ValueError:
-        raise ParameterError(f"--speed {text!r}: give comma-separated numbers, e.g. 60,80,100") from None
-    if not values or any(not value > 0 for value in values):
+        raise ParameterError(f"{option} {text!r}: give comma-separated numbers, e.g. 60,80,100") from None
+    if not values:
+        raise ParameterError(f"{option}: give at least one number")
+    return values
+
+
+def parse_speeds(text: str, unit: SpeedUnit) -> list[float]:
+    """``"60,80,100"`` in ``unit`` -> speeds [m/s]."""
+    from vdyn.errors import ParameterError
+
+    values = parse_numbers(text, "--speed")
+    if any(not value > 0 for value in values):
         raise ParameterError(f"--speed {text!r}: every speed must be > 0")
     return [kph_to_mps(value) if unit is SpeedUnit.kph else value for value in values]
 
@@ -275,19 +285,6 @@ def _load_tire(path):
     for warning in caught:
         error_console.print(f"[yellow]note:[/] {escape(str(warning.message))}", highlight=False)
     return tire
-
-
-def parse_numbers(text: str, option: str) -> list[float]:
-    """``"0,0.05,0.1"`` -> floats; a clear error names the option."""
-    from vdyn.errors import ParameterError
-
-    try:
-        values = [float(part) for part in text.split(",") if part.strip()]
-    except ValueError:
-        raise ParameterError(f"{option} {text!r}: give comma-separated numbers") from None
-    if not values:
-        raise ParameterError(f"{option}: give at least one number")
-    return values
 
 
 @tire_app.command("info")

@@ -69,6 +69,25 @@ class TireOutput:
         return result
 
 
+def trail_output(fx, fy, trail, cornering_stiffness, slip_stiffness, mu=None) -> TireOutput:
+    """A :class:`TireOutput` of a model with constant stiffnesses and ``Mz = -trail Fy`` (``Mx = My = 0``)."""
+    shape = np.shape(fx)
+    zeros = np.zeros(shape)
+    friction = None if mu is None else np.broadcast_to(mu, shape).astype(float)
+    return TireOutput(
+        fx=fx,
+        fy=fy,
+        mz=-trail * fy,
+        mx=zeros,
+        my=zeros,
+        trail=np.full(shape, float(trail)),
+        slip_stiffness=np.full(shape, float(slip_stiffness)),
+        cornering_stiffness=np.full(shape, -float(cornering_stiffness)),
+        mu_x=friction,
+        mu_y=friction,
+    )
+
+
 class TireModel:
     """Interface of all tire models: ``evaluate`` broadcasts over numpy arrays and returns a TireOutput."""
 

@@ -10,7 +10,7 @@ L. Segel, *An analysis of tire traction properties and their influence on vehicl
 
 import numpy as np
 
-from vdyn.tires.base import TireOutput
+from vdyn.tires.base import trail_output
 
 
 def dugoff(fz, kappa, alpha, cornering_stiffness, slip_stiffness, mu, friction_reduction=0.0, vx=20.0, trail=0.0):
@@ -47,17 +47,4 @@ def dugoff(fz, kappa, alpha, cornering_stiffness, slip_stiffness, mu, friction_r
         fy = np.where(
             lam < 1.0, -cornering_stiffness * tan_alpha * sliding, -cornering_stiffness * tan_alpha / (1.0 + kappa)
         )
-    shape = np.shape(fx)
-    zeros = np.zeros(shape)
-    return TireOutput(
-        fx=fx,
-        fy=fy,
-        mz=-trail * fy,
-        mx=zeros,
-        my=zeros,
-        trail=np.full(shape, float(trail)),
-        slip_stiffness=np.full(shape, float(slip_stiffness)),
-        cornering_stiffness=np.full(shape, -float(cornering_stiffness)),
-        mu_x=np.broadcast_to(mu_eff, shape).astype(float),
-        mu_y=np.broadcast_to(mu_eff, shape).astype(float),
-    )
+    return trail_output(fx, fy, trail, cornering_stiffness, slip_stiffness, mu_eff)

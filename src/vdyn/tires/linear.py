@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from vdyn.tires.base import TireOutput
+from vdyn.tires.base import trail_output
 
 
 def linear(fz, kappa, alpha, cornering_stiffness, slip_stiffness, mu=None, trail=0.0):
@@ -33,14 +33,4 @@ def linear(fz, kappa, alpha, cornering_stiffness, slip_stiffness, mu=None, trail
         fx, fy = fx * scale, fy * scale
     shape = np.broadcast_shapes(np.shape(fx), np.shape(fz))
     fx, fy = np.broadcast_to(fx, shape), np.broadcast_to(fy, shape)
-    zeros = np.zeros(shape)
-    return TireOutput(
-        fx=fx,
-        fy=fy,
-        mz=-trail * fy,
-        mx=zeros,
-        my=zeros,
-        trail=np.full(shape, float(trail)),
-        slip_stiffness=np.full(shape, float(slip_stiffness)),
-        cornering_stiffness=np.full(shape, -float(cornering_stiffness)),
-    )
+    return trail_output(fx, fy, trail, cornering_stiffness, slip_stiffness, mu)
