@@ -13,6 +13,16 @@ try:
 except PackageNotFoundError:  # pragma: no cover - running from a source tree without install
     __version__ = "0+unknown"
 
+
+def __getattr__(name):
+    """``vdyn.simulate`` without importing the simulation core (numba) at ``import vdyn``."""
+    if name == "simulate":
+        from vdyn.sim import simulate
+
+        return simulate
+    raise AttributeError(f"module 'vdyn' has no attribute {name!r}")
+
+
 __all__ = [
     "ModelError",
     "ParameterError",
@@ -22,4 +32,5 @@ __all__ = [
     "Vehicle",
     "__version__",
     "load_vehicle",
+    "simulate",
 ]

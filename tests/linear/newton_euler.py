@@ -27,14 +27,14 @@ def reduced_system(units, hitch_leading, hitch_trailing, speed):
         e[iv[j], iv[j]] = unit.mass
         e[ir[j], ir[j]] = unit.yaw_inertia
         a[iv[j], ir[j]] -= unit.mass * u
-        for x, c, s in zip(unit.axle_x, unit.cornering_stiffness, unit.steer, strict=True):
-            # force C (s delta - v/u - x r/u) at x
+        for x, c, s, c_m in zip(unit.axle_x, unit.cornering_stiffness, unit.steer, unit.aligning, strict=True):
+            # force C alpha at x and moment -C_M alpha, alpha = s delta - v/u - x r/u
             a[iv[j], iv[j]] -= c / u
             a[iv[j], ir[j]] -= c * x / u
-            a[ir[j], iv[j]] -= c * x / u
-            a[ir[j], ir[j]] -= c * x * x / u
+            a[ir[j], iv[j]] -= (c * x - c_m) / u
+            a[ir[j], ir[j]] -= (c * x - c_m) * x / u
             b[iv[j]] += c * s
-            b[ir[j]] += c * s * x
+            b[ir[j]] += (c * x - c_m) * s
     constraint = np.zeros((n - 1, size))
     for k in range(n - 1):
         # Y_k acts on unit k (leading) with -1 at h_k and on unit k+1 with +1 at e_k.

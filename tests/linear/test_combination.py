@@ -237,6 +237,25 @@ def random_trains(draw):
     return units, leading, trailing
 
 
+def test_aligning_stiffness_matches_newton_euler():
+    train = YawPlaneModel.from_vehicle(load_vehicle("tractor_semitrailer"))
+    units = [
+        RigidUnit(u.mass, u.yaw_inertia, u.axle_x, u.cornering_stiffness, u.steer, 0.02 * u.cornering_stiffness)
+        for u in train.units
+    ]
+    model = YawPlaneModel(units, train.hitch_leading, train.hitch_trailing)
+    for speed in (5.0, 25.0):
+        np.testing.assert_allclose(
+            newton_euler.sorted_values(model.eigenvalues(speed)),
+            newton_euler.sorted_values(
+                newton_euler.eigenvalues(units, train.hitch_leading, train.hitch_trailing, speed)
+            ),
+            rtol=1e-9,
+        )
+        z, _ = newton_euler.steady_state(units, train.hitch_leading, train.hitch_trailing, speed)
+        assert steady_state_handling(model).gains(speed)["yaw_rate"] == pytest.approx(z[2], rel=1e-8)
+
+
 @settings(max_examples=40, deadline=None)
 @given(random_trains(), st.floats(2.0, 45.0))
 def test_random_trains_match_newton_euler(train, speed):

@@ -11,6 +11,7 @@ from vdyn.linear import steady_state_handling
 from vdyn.params import load_vehicle, vehicle_from_dict
 from vdyn.params.static import static_loads
 from vdyn.tires import Fiala, cornering_stiffness_at_load, load, with_tire_stiffness
+from vdyn.tires.vehicle import aligning_stiffness_at_load
 from vdyn.units import G
 
 from ..conftest import SEDAN
@@ -52,9 +53,17 @@ def test_magic_formula_tire_at_the_static_load(tmp_path):
     resolved = with_tire_stiffness(vehicle)
     for axle, axle_load in zip(resolved.units[0].axles, loads, strict=True):
         assert axle.cornering_stiffness == pytest.approx(2 * cornering_stiffness_at_load(tire, axle_load / 2), rel=1e-9)
+    for axle, axle_load in zip(resolved.units[0].axles, loads, strict=True):
+        assert axle.aligning_stiffness == pytest.approx(2 * aligning_stiffness_at_load(tire, axle_load / 2), rel=1e-9)
+        assert axle.aligning_stiffness > 0
     handling = steady_state_handling(vehicle)  # the linear layer resolves the tires itself
-    front, rear = (axle.cornering_stiffness for axle in resolved.units[0].axles)
-    assert handling.understeer_gradient == pytest.approx(1500 / 2.7 * (1.6 / front - 1.1 / rear), rel=1e-9)
+    (cf, cmf), (cr, cmr) = ((axle.cornering_stiffness, axle.aligning_stiffness) for axle in resolved.units[0].axles)
+    a, b = 1.1, 1.6
+    # hand derivation with tire moments -C_M alpha: K = m [(b Cr + CMr) - (a Cf - CMf)] / (Cf Cr L + Cf CMr - Cr CMf)
+    expected = 1500 * ((b * cr + cmr) - (a * cf - cmf)) / (cf * cr * (a + b) + cf * cmr - cr * cmf)
+    assert handling.understeer_gradient == pytest.approx(expected, rel=1e-9)
+    # the aligning moments add understeer
+    assert handling.understeer_gradient > 1500 / 2.7 * (b / cf - a / cr)
 
 
 def test_bundled_sedan_on_mf_tires():

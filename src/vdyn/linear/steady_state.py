@@ -48,7 +48,7 @@ class SteadyStateHandling:
         ``sqrt(-L_eff/K)`` [m/s] for an oversteering vehicle, else None.
     neutral_steer_point : float or None
         Position of the neutral steer point relative to the CG, positive forward [m]: where a lateral force
-        produces side slip without yaw, ``sum C_i x_i / sum C_i``. Single units only.
+        produces side slip without yaw, ``(sum C_i x_i - sum C_M,i) / sum C_i``. Single units only.
     static_margin : float or None
         ``-neutral_steer_point / L_eff`` [-], positive when the neutral steer point lies behind the CG.
     unit_wheelbase, unit_understeer : tuple of float
@@ -119,7 +119,7 @@ def steady_state_handling(vehicle) -> SteadyStateHandling:
     neutral_point = static_margin = None
     if model.n_units == 1:
         stiffness = model.tire_stiffness
-        neutral_point = float(stiffness[0, 1] / stiffness[0, 0])
+        neutral_point = float(stiffness[1, 0] / stiffness[0, 0])  # yaw moment / lateral force per side slip
         static_margin = -neutral_point / wheelbase
     return SteadyStateHandling(
         effective_wheelbase=wheelbase,

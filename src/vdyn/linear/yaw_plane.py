@@ -17,7 +17,9 @@ forces do no work and drop out) give
 .. math:: M \dot w = -(K_w / u + u G) w - K_\theta \theta + K_\delta \delta, \qquad \dot\theta = \Delta w,
 
 where ``M = sum_j m_j T_j^T T_j + I_j E_j^T E_j``; for axle ``i`` on unit ``j`` with partial velocity
-``g = T_j + x_i E_j``: ``K_w = sum C g^T g``, ``K_theta = sum C g^T S_j``, ``K_delta = sum C s g^T``; and
+``g = T_j + x_i E_j`` and aligning stiffness ``C_M`` (moment ``-C_M alpha`` on its unit):
+``K_w = sum C g^T g - C_M E_j^T g``, ``K_theta = sum C g^T S_j - C_M E_j^T S_j``,
+``K_delta = sum (C g^T - C_M E_j^T) s``; and
 ``G = sum_j m_j T_j^T (E_j + S_j Delta)``. ``E_j`` picks ``r_j`` out of ``w`` and ``Delta`` forms
 ``r_k - r_{k+1}``.
 
@@ -53,6 +55,8 @@ class RigidUnit:
         Cornering stiffness of each axle [N/rad].
     steer : array of float
         Road-wheel angle per unit steer input of each axle [-].
+    aligning_stiffness : array of float, optional
+        Aligning-moment stiffness of each axle [N m/rad]; zeros by default.
     """
 
     mass: float
@@ -60,6 +64,12 @@ class RigidUnit:
     axle_x: np.ndarray = field(default_factory=lambda: np.zeros(0))
     cornering_stiffness: np.ndarray = field(default_factory=lambda: np.zeros(0))
     steer: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    aligning_stiffness: np.ndarray | None = None
+
+    @property
+    def aligning(self) -> np.ndarray:
+        """Aligning stiffness of each axle [N m/rad] (zeros when not given)."""
+        return np.zeros(len(self.axle_x)) if self.aligning_stiffness is None else np.asarray(self.aligning_stiffness)
 
 
 @dataclass(frozen=True)
@@ -116,7 +126,7 @@ class YawPlaneModel:
     def from_vehicle(cls, vehicle: Vehicle, locked=None) -> "YawPlaneModel":
         """Build the model of a validated :class:`~vdyn.params.Vehicle`; axles without ``cornering_stiffness``
         take it from their tire at the static load (:func:`vdyn.tires.with_tire_stiffness`)."""
-        if any(axle.cornering_stiffness is None for unit in vehicle.units for axle in unit.axles):
+        if any(axle.tire is not None for unit in vehicle.units for axle in unit.axles):
             from vdyn.tires.vehicle import with_tire_stiffness
 
             vehicle = with_tire_stiffness(vehicle)
@@ -127,6 +137,7 @@ class YawPlaneModel:
                 axle_x=np.array([axle.x for axle in unit.axles], dtype=float),
                 cornering_stiffness=np.array([axle.cornering_stiffness for axle in unit.axles], dtype=float),
                 steer=np.array([axle.steer for axle in unit.axles], dtype=float),
+                aligning_stiffness=np.array([axle.aligning_stiffness or 0.0 for axle in unit.axles], dtype=float),
             )
             for unit in vehicle.units
         ]
@@ -164,11 +175,11 @@ class YawPlaneModel:
             mass += unit.mass * np.outer(t_j, t_j) + unit.yaw_inertia * np.outer(e_j, e_j)
             gyro += unit.mass * np.outer(t_j, e_j + s_j @ difference)
             mass_moment += unit.mass * t_j
-            for x, c, s in zip(unit.axle_x, unit.cornering_stiffness, unit.steer, strict=True):
+            for x, c, s, c_m in zip(unit.axle_x, unit.cornering_stiffness, unit.steer, unit.aligning, strict=True):
                 g = t_j + x * e_j
-                k_w += c * np.outer(g, g)
-                k_theta += c * np.outer(g, s_j)
-                k_delta += c * s * g
+                k_w += c * np.outer(g, g) - c_m * np.outer(e_j, g)
+                k_theta += c * np.outer(g, s_j) - c_m * np.outer(e_j, s_j)
+                k_delta += (c * g - c_m * e_j) * s
 
         # Restriction to unlocked articulation: units joined by locked hitches share one yaw rate.
         group = np.concatenate([[0], np.cumsum(~self.locked)])

@@ -19,6 +19,7 @@ FIELD_UNITS = {
     "x_leading": "m",
     "x_trailing": "m",
     "cornering_stiffness": "N/rad",
+    "aligning_stiffness": "N m/rad",
     "steer": "rad per unit steer input",
     "track": "m",
     "cg_height": "m",

@@ -25,6 +25,9 @@ class Axle(Schema):
         from ``tire`` at the static axle load.
     steer : float
         Road-wheel angle of this axle per unit steer input [-]; 0 (the default) for an unsteered axle.
+    aligning_stiffness : float, optional
+        Aligning-moment stiffness of the whole axle, ``M_z = -C_M alpha`` in the vehicle convention, positive
+        [N m/rad] (pneumatic trail times cornering stiffness). Taken from ``tire`` when omitted, else 0.
     tire : tire specification, optional
         ``{file: x.tir}`` or ``{model: fiala, ...}`` (see :mod:`vdyn.params.tires`).
     tires_per_side : int
@@ -40,6 +43,7 @@ class Axle(Schema):
     x: Position
     cornering_stiffness: Positive | None = None
     steer: Annotated[float, Field(ge=-10.0, le=10.0)] = 0.0
+    aligning_stiffness: Annotated[float, Field(ge=0.0)] | None = None
     tire: TireSpec | None = None
     tires_per_side: Literal[1, 2] = 1
     static_load: Positive | None = None

@@ -28,38 +28,58 @@ def build_tire(spec) -> TireModel:
     return AnalyticalTire.from_spec(spec)
 
 
+def _slip_derivatives(tire: TireModel, load):
+    step = tire.evaluate(np.array([load, load]), 0.0, np.array([SLIP_STEP, -SLIP_STEP]))
+    return -(step.fy[0] - step.fy[1]) / (2 * SLIP_STEP), (step.mz[0] - step.mz[1]) / (2 * SLIP_STEP)
+
+
 def cornering_stiffness_at_load(tire: TireModel, load) -> float:
     """Cornering stiffness at zero slip, positive, of one tire at vertical load ``load`` [N] -> [N/rad]."""
-    step = tire.evaluate(np.array([load, load]), 0.0, np.array([SLIP_STEP, -SLIP_STEP]))
-    return float(-(step.fy[0] - step.fy[1]) / (2 * SLIP_STEP))
+    return float(_slip_derivatives(tire, load)[0])
+
+
+def aligning_stiffness_at_load(tire: TireModel, load) -> float:
+    """Aligning stiffness ``dMz/dalpha`` (ISO-W) at zero slip of one tire at ``load`` [N] -> [N m/rad]; positive
+    for a normal tire, and equal to ``C_M`` of the vehicle convention (``M_z = -C_M alpha_vehicle``)."""
+    return float(_slip_derivatives(tire, load)[1])
 
 
 def with_tire_stiffness(vehicle: Vehicle) -> Vehicle:
     """The vehicle with every axle's missing ``cornering_stiffness`` taken from its tire at the static load.
 
-    The axle stiffness is the number of tires times one tire's stiffness at the axle load shared equally.
+    The axle stiffness is the number of tires times one tire's stiffness at the axle load shared equally; a
+    missing ``aligning_stiffness`` is taken from the tire the same way.
 
     Raises
     ------
     ParameterError
         An axle without stiffness has no static load (statically indeterminate, no ``static_load`` given).
     """
-    if all(axle.cornering_stiffness is not None for unit in vehicle.units for axle in unit.axles):
+    if all(
+        axle.cornering_stiffness is not None and (axle.tire is None or axle.aligning_stiffness is not None)
+        for unit in vehicle.units
+        for axle in unit.axles
+    ):
         return vehicle
     loads = static_loads(vehicle)
     units = []
     for j, unit in enumerate(vehicle.units):
         axles = []
         for i, axle in enumerate(unit.axles):
-            if axle.cornering_stiffness is None:
+            if axle.tire is not None and (axle.cornering_stiffness is None or axle.aligning_stiffness is None):
                 load = axle.static_load or loads.axles[j][i]
                 if load is None:
                     raise ParameterError(
                         f"units[{j}].axles[{i}]: the static axle load is indeterminate; give static_load [N] "
                         "or cornering_stiffness [N/rad]"
                     )
-                stiffness = axle.tire_count * cornering_stiffness_at_load(build_tire(axle.tire), load / axle.tire_count)
-                axle = axle.model_copy(update={"cornering_stiffness": stiffness})
+                lateral, aligning = _slip_derivatives(build_tire(axle.tire), load / axle.tire_count)
+                update = {}
+                if axle.cornering_stiffness is None:
+                    update["cornering_stiffness"] = float(axle.tire_count * lateral)
+                if axle.aligning_stiffness is None:
+                    update["aligning_stiffness"] = float(axle.tire_count * aligning)
+                axle = axle.model_copy(update=update)
             axles.append(axle)
         units.append(unit.model_copy(update={"axles": axles}))
     return vehicle.model_copy(update={"units": units})

@@ -1,0 +1,112 @@
+r"""Nonlinear single-track model: longitudinal, lateral and yaw motion of one unit with any number of axles.
+
+States ``(X, Y, psi, v_x, v_y, r)``: position of the CG in the ground plane [m], yaw angle [rad], velocity in
+body axes [m/s] and yaw rate [rad/s] (ISO 8855). Each axle ``i`` at ``x_i`` turns by ``s_i delta``; the velocity
+of its centre in wheel axes gives the ISO-W slip angle ``alpha_i = atan2(v_lat, |v_long|)`` without small-angle
+approximations, so the model holds at large slip and at low speed. Its tires (left and right evaluated as a
+mirrored pair, so ply-steer and conicity offsets cancel on a symmetric vehicle) give the lateral force and
+aligning moment at the axle's vertical load, which includes the quasi-static longitudinal load transfer
+``-m a_x h`` shared between the front and rear axle groups by the lever rule (``a_x`` of the previous step).
+
+.. math::
+
+    m (\dot v_x - v_y r) = \sum_i -F_{y,i} \sin\delta_i + F_\mathrm{drive}, \qquad
+    m (\dot v_y + v_x r) = \sum_i F_{y,i} \cos\delta_i, \qquad
+    I_z \dot r = \sum_i x_i F_{y,i} \cos\delta_i + M_{z,i}.
+
+With ``hold_speed`` an ideal speed controller applies ``F_drive`` at the CG so that
+``dv_x/dt = k (v_set - v_x)``; without it the vehicle coasts. Not yet modelled here (see the issue notes):
+wheel-spin states and longitudinal slip, tire relaxation, aerodynamics, the analytical tire models.
+Integration: classical Runge-Kutta (4th order) at a fixed step, compiled.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from vdyn.tires.magic_formula.kernel import mf_point
+
+JIT = {"cache": True, "error_model": "numpy"}
+LINEAR_TIRE, MAGIC_FORMULA_TIRE = 0, 1
+N_STATES = 6
+#: Event codes of the kernel.
+DIVERGENCE, SPIN_OUT, LIFT_OFF = 1, 2, 3
+
+
+@njit(**JIT)
+def axle_force(kind, stiffness, count, mf_left, mf_right, fz, alpha, speed):
+    """Lateral force [N] and aligning moment [N m] of a whole axle (ISO-W) at axle load ``fz`` [N]."""
+    if kind == LINEAR_TIRE:
+        return -stiffness * alpha, 0.0
+    per_tire = fz / count
+    left = mf_point(mf_left, per_tire, 0.0, alpha, 0.0, speed, 0.0, 0.0, False)
+    right = mf_point(mf_right, per_tire, 0.0, alpha, 0.0, speed, 0.0, 0.0, False)
+    return 0.5 * count * (left[1] + right[1]), 0.5 * count * (left[2] + right[2])
+
+
+@njit(**JIT)
+def derivatives(state, delta, ax_prev, p, axles, mf_left, mf_right, out):
+    """Time derivative of the state; writes per-axle load, lateral force, aligning moment, slip angle into
+    ``out`` (4 x axles) and returns ``(dstate, a_x, a_y)`` [state units / s, m/s^2, m/s^2].
+
+    ``p`` = (mass, yaw inertia, CG height, hold flag, set speed, speed gain); ``axles`` rows = (x, steer gain,
+    tire count, static load, load-transfer coefficient, tire kind, cornering stiffness).
+    """
+    mass, inertia, height, hold, set_speed, gain = p[0], p[1], p[2], p[3], p[4], p[5]
+    psi, vx, vy, r = state[2], state[3], state[4], state[5]
+    force_x = force_y = moment = 0.0
+    for i in range(axles.shape[0]):
+        x, delta_i = axles[i, 0], axles[i, 1] * delta
+        lateral = vy + x * r
+        c, s = math.cos(delta_i), math.sin(delta_i)
+        v_long = vx * c + lateral * s
+        v_lat = -vx * s + lateral * c
+        alpha = math.atan2(v_lat, abs(v_long))
+        fz = max(axles[i, 3] + axles[i, 4] * mass * ax_prev * height, 0.0)
+        fy, mz = axle_force(int(axles[i, 5]), axles[i, 6], axles[i, 2], mf_left[i], mf_right[i], fz, alpha, v_long)
+        force_x -= fy * s
+        force_y += fy * c
+        moment += x * fy * c + mz
+        out[0, i], out[1, i], out[2, i], out[3, i] = fz, fy, mz, alpha
+    drive = mass * (gain * (set_speed - vx) - vy * r) - force_x if hold > 0.0 else 0.0
+    ax = (force_x + drive) / mass
+    ay = force_y / mass
+    dstate = np.empty(N_STATES)
+    dstate[0] = vx * math.cos(psi) - vy * math.sin(psi)
+    dstate[1] = vx * math.sin(psi) + vy * math.cos(psi)
+    dstate[2] = r
+    dstate[3] = ax + vy * r
+    dstate[4] = ay - vx * r
+    dstate[5] = moment / inertia
+    return dstate, ax, ay
+
+
+@njit(**JIT)
+def integrate(state0, steer, dt, p, axles, mf_left, mf_right, spin_limit, states, accelerations, axle_channels):
+    """Fixed-step RK4 from ``state0``; ``steer`` holds the steer input at ``t_k`` and ``t_k + dt/2`` (2n+1
+    samples). Fills ``states`` (n+1 x 6), ``accelerations`` (n+1 x 2) and ``axle_channels`` (n+1 x 4 x axles)
+    and returns ``(steps done, event code, event step, lift-off step)``; a terminal event stops the loop."""
+    n = (steer.shape[0] - 1) // 2
+    state = state0.copy()
+    ax_prev = 0.0
+    scratch = np.empty((4, axles.shape[0]))
+    lift_off = -1
+    for k in range(n + 1):
+        k1, ax, ay = derivatives(state, steer[2 * k], ax_prev, p, axles, mf_left, mf_right, axle_channels[k])
+        states[k] = state
+        accelerations[k, 0], accelerations[k, 1] = ax, ay
+        if not np.all(np.isfinite(state)) or not np.isfinite(ax) or not np.isfinite(ay):
+            return k, DIVERGENCE, k, lift_off
+        if lift_off < 0 and np.any(axle_channels[k, 0] <= 0.0):
+            lift_off = k
+        if abs(math.atan2(state[4], abs(state[3]))) > spin_limit:
+            return k + 1, SPIN_OUT, k, lift_off
+        if k == n:
+            break
+        k2 = derivatives(state + 0.5 * dt * k1, steer[2 * k + 1], ax_prev, p, axles, mf_left, mf_right, scratch)[0]
+        k3 = derivatives(state + 0.5 * dt * k2, steer[2 * k + 1], ax_prev, p, axles, mf_left, mf_right, scratch)[0]
+        k4 = derivatives(state + dt * k3, steer[2 * k + 2], ax_prev, p, axles, mf_left, mf_right, scratch)[0]
+        state = state + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        ax_prev = ax
+    return n + 1, 0, -1, lift_off

@@ -1,0 +1,194 @@
+"""``vdyn.simulate``: run a vehicle model under a steer input and return a :class:`~vdyn.sim.result.Result`."""
+
+import math
+import warnings
+
+import numpy as np
+
+from vdyn import __version__
+from vdyn.errors import ModelError, SimulationError
+from vdyn.models import single_track
+from vdyn.params import load_vehicle
+from vdyn.params.schema import Vehicle
+from vdyn.params.static import axle_groups, static_loads
+from vdyn.params.tires import MagicFormulaSpec
+from vdyn.sim.result import Event, Result
+from vdyn.tires.magic_formula.coefficients import N_PARAMETERS
+from vdyn.tires.vehicle import build_tire
+
+MODELS = ("single_track",)
+#: Gain of the built-in speed holder [1/s].
+SPEED_GAIN = 5.0
+#: Side slip beyond which a run stops with a spin-out event [rad].
+SPIN_OUT_SIDESLIP = math.radians(45.0)
+
+
+def _steer_samples(steer, dt, steps):
+    """Steer input [rad] at ``t_k`` and ``t_k + dt/2``: from a callable of time or a ``(times, values)`` pair."""
+    times = np.arange(2 * steps + 1) * (dt / 2.0)
+    if callable(steer):
+        try:
+            values = np.asarray(steer(times), dtype=float)
+            if values.shape != times.shape:
+                raise TypeError
+        except (TypeError, ValueError):
+            values = np.array([float(steer(t)) for t in times])
+    elif steer is None:
+        values = np.zeros_like(times)
+    else:
+        try:
+            sample_times, sample_values = (np.asarray(part, dtype=float) for part in steer)
+        except (TypeError, ValueError):
+            raise SimulationError("steer: give a callable of time [s] or a (times, values) pair [s, rad]") from None
+        if sample_times.ndim != 1 or sample_times.shape != sample_values.shape or np.any(np.diff(sample_times) <= 0):
+            raise SimulationError("steer: times must be increasing and match the values in length")
+        values = np.interp(times, sample_times, sample_values)
+    if not np.all(np.isfinite(values)):
+        raise SimulationError("steer: the input has non-finite values")
+    return values
+
+
+def _transfer_coefficients(unit):
+    """Per axle, the load change per unit pitch moment ``m a_x h`` [1/m] by the lever rule over two groups."""
+    groups = axle_groups(unit)
+    coefficients = np.zeros(len(unit.axles))
+    if len(groups) != 2:
+        return coefficients, False
+    front, rear = ([unit.axles[i].x for i in group] for group in groups)
+    span = np.mean(front) - np.mean(rear)
+    for sign, group in zip((-1.0, 1.0), groups, strict=True):
+        for i in group:
+            coefficients[i] = sign / (span * len(group))
+    return coefficients, True
+
+
+def _axle_table(vehicle: Vehicle):
+    """Arrays of the single-track kernel: axle rows and the left/right MF parameter vectors."""
+    unit = vehicle.units[0]
+    loads = static_loads(vehicle)
+    transfer, determinate = _transfer_coefficients(unit)
+    rows, left, right = [], [], []
+    for i, axle in enumerate(unit.axles):
+        load = axle.static_load or loads.axles[0][i]
+        if load is None:
+            raise ModelError(f"units[0].axles[{i}]: static load indeterminate; give static_load [N]")
+        vectors = (np.zeros(N_PARAMETERS), np.zeros(N_PARAMETERS))
+        if isinstance(axle.tire, MagicFormulaSpec):
+            tire = build_tire(axle.tire)
+            vectors = (tire.mirrored("LEFT").vector, tire.mirrored("RIGHT").vector)
+            kind, stiffness = single_track.MAGIC_FORMULA_TIRE, 0.0
+        elif axle.cornering_stiffness is not None:
+            kind, stiffness = single_track.LINEAR_TIRE, axle.cornering_stiffness
+        else:
+            raise ModelError(
+                f"units[0].axles[{i}]: the simulation core takes Magic Formula tires or a cornering_stiffness "
+                f"(linear tire) so far; {axle.tire.model} is not available in it yet"
+            )
+        rows.append([axle.x, axle.steer, axle.tire_count, load, transfer[i], kind, stiffness])
+        left.append(vectors[0])
+        right.append(vectors[1])
+    return np.array(rows), np.array(left), np.array(right), determinate
+
+
+def simulate(vehicle, model="single_track", speed=20.0, steer=None, duration=5.0, dt=1e-3, hold_speed=True):
+    """Simulate a vehicle under a steer input.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or str
+        The vehicle, or a vehicle file / bundled name.
+    model : str
+        ``single_track`` (single units; more models follow).
+    speed : float
+        Initial (and, with ``hold_speed``, constant) forward speed [m/s], > 0.
+    steer : callable or (times, values), optional
+        Steer input [rad] (road-wheel angle of an axle with steer gain 1) as a function of time [s], or sampled
+        values interpolated linearly; default straight ahead.
+    duration : float
+        Simulated time [s].
+    dt : float
+        Fixed integration step [s].
+    hold_speed : bool
+        Keep the forward speed with the built-in speed holder; False coasts.
+
+    Returns
+    -------
+    Result
+        Channels ``x, y, yaw, vx, vy, yaw_rate, lateral_acceleration, longitudinal_acceleration, sideslip,
+        steer`` and per axle ``fz_<i>, fy_<i>, mz_<i>, slip_angle_<i>`` (i from 1, front to rear as in the file),
+        SI units; events ``divergence``, ``spin_out`` (terminal) and ``wheel_lift_off``.
+    """
+    if not isinstance(vehicle, Vehicle):
+        vehicle = load_vehicle(vehicle)
+    if model not in MODELS:
+        raise SimulationError(f"model {model!r} is not available; models: {', '.join(MODELS)}")
+    if vehicle.is_combination:
+        raise SimulationError(f"{vehicle.name}: the single_track model is for single units; combinations follow")
+    if not speed > 0 or not duration > 0 or not dt > 0:
+        raise SimulationError(f"speed = {speed}, duration = {duration}, dt = {dt}: all must be > 0")
+    steps = int(round(duration / dt))
+    steer_values = _steer_samples(steer, dt, steps)
+    axles, left, right, determinate = _axle_table(vehicle)
+    unit = vehicle.units[0]
+    params = np.array([unit.mass, unit.yaw_inertia, unit.cg_height or 0.0, float(hold_speed), speed, SPEED_GAIN])
+    state0 = np.array([0.0, 0.0, 0.0, speed, 0.0, 0.0])
+    states = np.zeros((steps + 1, single_track.N_STATES))
+    accelerations = np.zeros((steps + 1, 2))
+    axle_channels = np.zeros((steps + 1, 4, len(axles)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        done, code, event_step, lift_off = single_track.integrate(
+            state0,
+            steer_values,
+            dt,
+            params,
+            axles,
+            left,
+            right,
+            SPIN_OUT_SIDESLIP,
+            states,
+            accelerations,
+            axle_channels,
+        )
+    time = np.arange(done) * dt
+    states, accelerations, axle_channels = states[:done], accelerations[:done], axle_channels[:done]
+    channels = {
+        "x": states[:, 0],
+        "y": states[:, 1],
+        "yaw": states[:, 2],
+        "vx": states[:, 3],
+        "vy": states[:, 4],
+        "yaw_rate": states[:, 5],
+        "lateral_acceleration": accelerations[:, 1],
+        "longitudinal_acceleration": accelerations[:, 0],
+        "sideslip": np.arctan2(states[:, 4], np.abs(states[:, 3])),
+        "steer": steer_values[: 2 * done : 2],
+    }
+    units = {"x": "m", "y": "m", "yaw": "rad", "vx": "m/s", "vy": "m/s", "yaw_rate": "rad/s",
+             "lateral_acceleration": "m/s^2", "longitudinal_acceleration": "m/s^2", "sideslip": "rad",
+             "steer": "rad"}  # fmt: skip
+    for i in range(len(axles)):
+        for row, (name, unit_name) in enumerate((("fz", "N"), ("fy", "N"), ("mz", "N m"), ("slip_angle", "rad"))):
+            channels[f"{name}_{i + 1}"] = axle_channels[:, row, i]
+            units[f"{name}_{i + 1}"] = unit_name
+    events = []
+    if lift_off >= 0:
+        events.append(Event("wheel_lift_off", lift_off * dt, False, "an axle load reached zero"))
+    if code == single_track.DIVERGENCE:
+        events.append(Event("divergence", event_step * dt, True, "non-finite state; the run stopped"))
+    elif code == single_track.SPIN_OUT:
+        events.append(
+            Event("spin_out", event_step * dt, True, f"side slip beyond {math.degrees(SPIN_OUT_SIDESLIP):.0f} deg")
+        )
+    metadata = {
+        "vehicle": vehicle.name,
+        "model": model,
+        "tires": [("magic_formula" if row[5] == single_track.MAGIC_FORMULA_TIRE else "linear") for row in axles],
+        "speed": speed,
+        "duration": duration,
+        "dt": dt,
+        "hold_speed": hold_speed,
+        "load_transfer": bool(determinate and unit.cg_height),
+        "vdyn_version": __version__,
+    }
+    return Result(time, channels, units, metadata, events)
