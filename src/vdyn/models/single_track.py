@@ -6,7 +6,8 @@ of its centre in wheel axes gives the ISO-W slip angle ``alpha_i = atan2(v_lat, 
 approximations, so the model holds at large slip and at low speed. Its tires (left and right evaluated as a
 mirrored pair, so ply-steer and conicity offsets cancel on a symmetric vehicle) give the lateral force and
 aligning moment at the axle's vertical load, which includes the quasi-static longitudinal load transfer
-``-m a_x h`` shared between the front and rear axle groups by the lever rule (``a_x`` of the previous step).
+``-m a_x h`` shared between the front and rear axle groups by the lever rule (with the speed holder ``a_x`` is
+known exactly; coasting uses the previous step's).
 
 .. math::
 
@@ -55,6 +56,8 @@ def derivatives(state, delta, ax_prev, p, axles, mf_left, mf_right, out):
     """
     mass, inertia, height, hold, set_speed, gain = p[0], p[1], p[2], p[3], p[4], p[5]
     psi, vx, vy, r = state[2], state[3], state[4], state[5]
+    if hold > 0.0:  # the speed holder fixes a_x before any tire force is known: exact load transfer
+        ax_prev = gain * (set_speed - vx) - vy * r
     force_x = force_y = moment = 0.0
     for i in range(axles.shape[0]):
         x, delta_i = axles[i, 0], axles[i, 1] * delta

@@ -90,7 +90,51 @@ def _axle_table(vehicle: Vehicle):
     return np.array(rows), np.array(left), np.array(right), determinate
 
 
-def simulate(vehicle, model="single_track", speed=20.0, steer=None, duration=5.0, dt=1e-3, hold_speed=True):
+METHODS = ("rk4", "reference")
+#: Tolerances of the adaptive reference integration.
+REFERENCE_TOLERANCES = {"rtol": 1e-10, "atol": 1e-12}
+
+
+def _steer_at(steer):
+    """The steer input [rad] as a function of one time [s] (for the adaptive reference)."""
+    if callable(steer):
+        return lambda t: float(steer(t))
+    if steer is None:
+        return lambda t: 0.0
+    sample_times, sample_values = (np.asarray(part, dtype=float) for part in steer)
+    return lambda t: float(np.interp(t, sample_times, sample_values))
+
+
+def _reference_integration(state0, steer, steer_values, dt, steps, params, axles, left, right):
+    """The same equations by scipy's adaptive DOP853 at tight tolerances, sampled at the fixed-step times."""
+    from scipy.integrate import solve_ivp
+
+    times = np.arange(steps + 1) * dt
+    steer_at = _steer_at(steer)
+    scratch = np.empty((4, len(axles)))
+    last_ax = [0.0]  # coasting: a_x of the latest evaluation
+
+    def rhs(t, state):
+        rate, last_ax[0], _ = single_track.derivatives(
+            state, steer_at(t), last_ax[0], params, axles, left, right, scratch
+        )
+        return rate
+
+    solution = solve_ivp(rhs, (0.0, times[-1]), state0, method="DOP853", t_eval=times, **REFERENCE_TOLERANCES)
+    states = solution.y.T
+    done = states.shape[0]
+    accelerations = np.zeros((done, 2))
+    channels = np.zeros((done, 4, len(axles)))
+    for k in range(done):
+        _, accelerations[k, 0], accelerations[k, 1] = single_track.derivatives(
+            states[k], steer_values[2 * k], 0.0, params, axles, left, right, channels[k]
+        )
+    return states, accelerations, channels, done
+
+
+def simulate(
+    vehicle, model="single_track", speed=20.0, steer=None, duration=5.0, dt=1e-3, hold_speed=True, method="rk4"
+):
     """Simulate a vehicle under a steer input.
 
     Parameters
@@ -110,6 +154,9 @@ def simulate(vehicle, model="single_track", speed=20.0, steer=None, duration=5.0
         Fixed integration step [s].
     hold_speed : bool
         Keep the forward speed with the built-in speed holder; False coasts.
+    method : str
+        ``rk4`` (fixed step, compiled) or ``reference`` (scipy's adaptive DOP853 at rtol 1e-10 on the same
+        equations, sampled every ``dt``; slow, for verification; no events).
 
     Returns
     -------
@@ -124,6 +171,8 @@ def simulate(vehicle, model="single_track", speed=20.0, steer=None, duration=5.0
         raise SimulationError(f"model {model!r} is not available; models: {', '.join(MODELS)}")
     if vehicle.is_combination:
         raise SimulationError(f"{vehicle.name}: the single_track model is for single units; combinations follow")
+    if method not in METHODS:
+        raise SimulationError(f"method {method!r}: use one of {', '.join(METHODS)}")
     if not speed > 0 or not duration > 0 or not dt > 0:
         raise SimulationError(f"speed = {speed}, duration = {duration}, dt = {dt}: all must be > 0")
     steps = int(round(duration / dt))
@@ -135,21 +184,18 @@ def simulate(vehicle, model="single_track", speed=20.0, steer=None, duration=5.0
     states = np.zeros((steps + 1, single_track.N_STATES))
     accelerations = np.zeros((steps + 1, 2))
     axle_channels = np.zeros((steps + 1, 4, len(axles)))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        done, code, event_step, lift_off = single_track.integrate(
-            state0,
-            steer_values,
-            dt,
-            params,
-            axles,
-            left,
-            right,
-            SPIN_OUT_SIDESLIP,
-            states,
-            accelerations,
-            axle_channels,
+    if method == "reference":
+        states, accelerations, axle_channels, done = _reference_integration(
+            state0, steer, steer_values, dt, steps, params, axles, left, right
         )
+        code, event_step, lift_off = 0, -1, -1
+    else:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            done, code, event_step, lift_off = single_track.integrate(
+                state0, steer_values, dt, params, axles, left, right, SPIN_OUT_SIDESLIP, states, accelerations,
+                axle_channels,
+            )  # fmt: skip
     time = np.arange(done) * dt
     states, accelerations, axle_channels = states[:done], accelerations[:done], axle_channels[:done]
     channels = {
@@ -187,6 +233,7 @@ def simulate(vehicle, model="single_track", speed=20.0, steer=None, duration=5.0
         "speed": speed,
         "duration": duration,
         "dt": dt,
+        "method": method,
         "hold_speed": hold_speed,
         "load_transfer": bool(determinate and unit.cg_height),
         "vdyn_version": __version__,
