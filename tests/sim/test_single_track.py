@@ -21,6 +21,14 @@ from ..conftest import SEDAN, two_axle_car
 STEER = 0.005  # rad: small enough for the linear range
 
 
+def sedan_on(tire):
+    data = copy.deepcopy(SEDAN)
+    for axle in data["units"][0]["axles"]:
+        del axle["cornering_stiffness"]
+        axle["tire"] = tire
+    return data
+
+
 def step(t):
     return np.where(t >= 0.2, STEER, 0.0)
 
@@ -35,18 +43,28 @@ CASES = {
     "rigid_truck_6x4": lambda: load_vehicle("rigid_truck_6x4"),
     "rear_steer": lambda: vehicle_from_dict(two_axle_car(rear_steer=-0.2)),
     "sedan_mf": lambda: load_vehicle("sedan_mf"),
+    "sedan_fiala": lambda: vehicle_from_dict(
+        sedan_on({"model": "fiala", "cornering_stiffness": 6e4, "slip_stiffness": 9e4, "mu": 1.0, "half_length": 0.07})
+    ),
+    "sedan_dugoff": lambda: vehicle_from_dict(
+        sedan_on({"model": "dugoff", "cornering_stiffness": 6e4, "slip_stiffness": 9e4, "mu": 1.0, "trail": 0.03})
+    ),
 }
+
+
+#: Brush-theory tires soften with |alpha| from zero slip: their linear range is much narrower.
+SMALL_INPUT = {"sedan_fiala": STEER / 25}
 
 
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_small_inputs_reproduce_the_linear_gains(case):
     vehicle = CASES[case]()
-    speed = 20.0
-    result = vdyn.simulate(vehicle, speed=speed, steer=step, duration=8.0, dt=2e-3)
+    speed, amplitude = 20.0, SMALL_INPUT.get(case, STEER)
+    result = vdyn.simulate(vehicle, speed=speed, steer=lambda t: amplitude * (t >= 0.2), duration=8.0, dt=2e-3)
     gains = steady_state_handling(vehicle).gains(speed)
-    assert steady(result, "yaw_rate") / STEER == pytest.approx(gains["yaw_rate"], rel=0.01)
-    assert steady(result, "lateral_acceleration") / STEER == pytest.approx(gains["lateral_acceleration"], rel=0.01)
-    assert steady(result, "sideslip") / STEER == pytest.approx(gains["sideslip"], rel=0.01, abs=2e-3)
+    assert steady(result, "yaw_rate") / amplitude == pytest.approx(gains["yaw_rate"], rel=0.01)
+    assert steady(result, "lateral_acceleration") / amplitude == pytest.approx(gains["lateral_acceleration"], rel=0.01)
+    assert steady(result, "sideslip") / amplitude == pytest.approx(gains["sideslip"], rel=0.01, abs=2e-3)
     assert result.events == []
 
 

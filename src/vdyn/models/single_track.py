@@ -3,8 +3,9 @@ r"""Nonlinear single-track model: longitudinal, lateral and yaw motion of one un
 States ``(X, Y, psi, v_x, v_y, r)``: position of the CG in the ground plane [m], yaw angle [rad], velocity in
 body axes [m/s] and yaw rate [rad/s] (ISO 8855). Each axle ``i`` at ``x_i`` turns by ``s_i delta``; the velocity
 of its centre in wheel axes gives the ISO-W slip angle ``alpha_i = atan2(v_lat, |v_long|)`` without small-angle
-approximations, so the model holds at large slip and at low speed. Its tires (left and right evaluated as a
-mirrored pair, so ply-steer and conicity offsets cancel on a symmetric vehicle) give the lateral force and
+approximations, so the model holds at large slip and at low speed. Its tires (any model of
+:mod:`vdyn.tires.compiled`; left and right evaluated as a mirrored pair, so the ply-steer and conicity offsets of
+a Magic Formula file cancel on a symmetric vehicle) give the lateral force and
 aligning moment at the axle's vertical load, which includes the quasi-static longitudinal load transfer
 ``-m a_x h`` shared between the front and rear axle groups by the lever rule (with the speed holder ``a_x`` is
 known exactly; coasting uses the previous step's).
@@ -17,7 +18,7 @@ known exactly; coasting uses the previous step's).
 
 With ``hold_speed`` an ideal speed controller applies ``F_drive`` at the CG so that
 ``dv_x/dt = k (v_set - v_x)``; without it the vehicle coasts. Not yet modelled here (see the issue notes):
-wheel-spin states and longitudinal slip, tire relaxation, aerodynamics, the analytical tire models.
+wheel-spin states and longitudinal slip, tire relaxation, aerodynamics.
 Integration: classical Runge-Kutta (4th order) at a fixed step, compiled.
 """
 
@@ -26,24 +27,27 @@ import math
 import numpy as np
 from numba import njit
 
-from vdyn.tires.magic_formula.kernel import mf_point
+from vdyn.tires.compiled import tire_force
 
 JIT = {"cache": True, "error_model": "numpy"}
-LINEAR_TIRE, MAGIC_FORMULA_TIRE = 0, 1
+#: Axle tire kinds: a whole-axle cornering stiffness, or tires (left/right packed by vdyn.tires.compiled).
+AXLE_STIFFNESS, TIRES = -1, 0
 N_STATES = 6
 #: Event codes of the kernel.
 DIVERGENCE, SPIN_OUT, LIFT_OFF = 1, 2, 3
 
 
 @njit(**JIT)
-def axle_force(kind, stiffness, count, mf_left, mf_right, fz, alpha, speed):
-    """Lateral force [N] and aligning moment [N m] of a whole axle (ISO-W) at axle load ``fz`` [N]."""
-    if kind == LINEAR_TIRE:
+def axle_force(kind, stiffness, count, left, right, fz, alpha, speed):
+    """Lateral force [N] and aligning moment [N m] of a whole axle (ISO-W) at axle load ``fz`` [N]: a linear
+    axle (``kind`` < 0) or ``count`` tires of compiled kind ``kind``, half with the ``left`` parameters and half
+    with the ``right`` ones."""
+    if kind < 0:
         return -stiffness * alpha, 0.0
     per_tire = fz / count
-    left = mf_point(mf_left, per_tire, 0.0, alpha, 0.0, speed, 0.0, 0.0, False)
-    right = mf_point(mf_right, per_tire, 0.0, alpha, 0.0, speed, 0.0, 0.0, False)
-    return 0.5 * count * (left[1] + right[1]), 0.5 * count * (left[2] + right[2])
+    left_force = tire_force(kind, left, per_tire, 0.0, alpha, speed)
+    right_force = tire_force(kind, right, per_tire, 0.0, alpha, speed)
+    return 0.5 * count * (left_force[1] + right_force[1]), 0.5 * count * (left_force[2] + right_force[2])
 
 
 @njit(**JIT)

@@ -11,10 +11,8 @@ from vdyn.models import single_track
 from vdyn.params import load_vehicle
 from vdyn.params.schema import Vehicle
 from vdyn.params.static import axle_groups, static_loads
-from vdyn.params.tires import MagicFormulaSpec
 from vdyn.sim.result import Event, Result
-from vdyn.tires.magic_formula.coefficients import N_PARAMETERS
-from vdyn.tires.vehicle import build_tire
+from vdyn.tires.compiled import VECTOR_LENGTH, compiled_tire
 
 MODELS = ("single_track",)
 #: Gain of the built-in speed holder [1/s].
@@ -72,18 +70,13 @@ def _axle_table(vehicle: Vehicle):
         load = axle.static_load or loads.axles[0][i]
         if load is None:
             raise ModelError(f"units[0].axles[{i}]: static load indeterminate; give static_load [N]")
-        vectors = (np.zeros(N_PARAMETERS), np.zeros(N_PARAMETERS))
-        if isinstance(axle.tire, MagicFormulaSpec):
-            tire = build_tire(axle.tire)
-            vectors = (tire.mirrored("LEFT").vector, tire.mirrored("RIGHT").vector)
-            kind, stiffness = single_track.MAGIC_FORMULA_TIRE, 0.0
-        elif axle.cornering_stiffness is not None:
-            kind, stiffness = single_track.LINEAR_TIRE, axle.cornering_stiffness
+        if axle.tire is not None:
+            (kind, left_vector), (_, right_vector) = compiled_tire(axle.tire, "LEFT"), compiled_tire(axle.tire, "RIGHT")
+            stiffness = 0.0
         else:
-            raise ModelError(
-                f"units[0].axles[{i}]: the simulation core takes Magic Formula tires or a cornering_stiffness "
-                f"(linear tire) so far; {axle.tire.model} is not available in it yet"
-            )
+            kind, stiffness = single_track.AXLE_STIFFNESS, axle.cornering_stiffness
+            left_vector = right_vector = np.zeros(VECTOR_LENGTH)
+        vectors = (left_vector, right_vector)
         rows.append([axle.x, axle.steer, axle.tire_count, load, transfer[i], kind, stiffness])
         left.append(vectors[0])
         right.append(vectors[1])
@@ -229,7 +222,7 @@ def simulate(
     metadata = {
         "vehicle": vehicle.name,
         "model": model,
-        "tires": [("magic_formula" if row[5] == single_track.MAGIC_FORMULA_TIRE else "linear") for row in axles],
+        "tires": [axle.tire.model if axle.tire else "axle cornering stiffness" for axle in unit.axles],
         "speed": speed,
         "duration": duration,
         "dt": dt,

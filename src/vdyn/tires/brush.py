@@ -12,7 +12,10 @@ References: H. B. Pacejka, *Tire and Vehicle Dynamics*, 3rd ed., 2012, sec. 3.2 
 pressure, combined slip); M. Abe, *Vehicle Handling Dynamics*, 2nd ed., 2015, ch. 2 (Fiala form, friction circle).
 """
 
+import math
+
 import numpy as np
+from numba import njit
 
 from vdyn.tires.base import TireOutput
 
@@ -97,3 +100,22 @@ def brush(fz, kappa, alpha, tread_stiffness, half_length, mu):
     """
     stiffness = 2.0 * tread_stiffness * half_length**2
     return brush_output(fz, kappa, alpha, stiffness, stiffness, mu, mu, half_length)
+
+
+@njit(cache=True, error_model="numpy")
+def brush_point(fz, kappa, alpha, slip_stiffness, cornering_stiffness, mu_x, mu_y, half_length, lateral_stiffness):
+    """Compiled scalar twin of :func:`brush_forces` plus Gim's offset moment ``-Fx Fy / k_y``:
+    returns ``(fx, fy, mz)`` [N, N, N m] (``lateral_stiffness`` infinite for none)."""
+    fz = max(fz, 0.0)
+    demand_x, demand_y = slip_stiffness * kappa, cornering_stiffness * math.tan(alpha)
+    demand = math.hypot(demand_x, demand_y)
+    if demand == 0.0 or fz == 0.0:
+        return 0.0, 0.0, 0.0
+    direction_x, direction_y = demand_x / demand, demand_y / demand
+    mu = 1.0 / math.hypot(direction_x / mu_x, direction_y / mu_y)
+    psi = demand / (3.0 * mu * fz * abs(1.0 + kappa))
+    adhesion = min(max(1.0 - psi, 0.0), 1.0)
+    force = mu * fz * (1.0 - adhesion**3)
+    fx, fy = force * direction_x, -force * direction_y
+    mz = mu * fz * half_length * min(psi, 1.0) * adhesion**3 * direction_y - fx * fy / lateral_stiffness
+    return fx, fy, mz

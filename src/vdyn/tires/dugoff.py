@@ -8,7 +8,10 @@ L. Segel, *An analysis of tire traction properties and their influence on vehicl
 700377 (1970).
 """
 
+import math
+
 import numpy as np
+from numba import njit
 
 from vdyn.tires.base import trail_output
 
@@ -48,3 +51,21 @@ def dugoff(fz, kappa, alpha, cornering_stiffness, slip_stiffness, mu, friction_r
             lam < 1.0, -cornering_stiffness * tan_alpha * sliding, -cornering_stiffness * tan_alpha / (1.0 + kappa)
         )
     return trail_output(fx, fy, trail, cornering_stiffness, slip_stiffness, mu_eff)
+
+
+@njit(cache=True, error_model="numpy")
+def dugoff_point(fz, kappa, alpha, cornering_stiffness, slip_stiffness, mu, friction_reduction, vx, trail):
+    """Compiled scalar twin of :func:`dugoff`: returns ``(fx, fy, mz)`` [N, N, N m]."""
+    fz = max(fz, 0.0)
+    tan_alpha = math.tan(alpha)
+    mu_eff = max(mu * (1.0 - friction_reduction * abs(vx) * math.hypot(kappa, tan_alpha)), 0.0)
+    demand = math.hypot(slip_stiffness * kappa, cornering_stiffness * tan_alpha)
+    if demand == 0.0:
+        return 0.0, 0.0, 0.0
+    lam = mu_eff * fz * abs(1.0 + kappa) / (2.0 * demand)
+    if lam < 1.0:
+        sliding = mu_eff * fz * (2.0 - lam) / (2.0 * demand)
+        fx, fy = slip_stiffness * kappa * sliding, -cornering_stiffness * tan_alpha * sliding
+    else:
+        fx, fy = slip_stiffness * kappa / (1.0 + kappa), -cornering_stiffness * tan_alpha / (1.0 + kappa)
+    return fx, fy, -trail * fy

@@ -1,6 +1,9 @@
 """Linear tire: forces proportional to slip, optionally saturating on the friction circle ``mu Fz``."""
 
+import math
+
 import numpy as np
+from numba import njit
 
 from vdyn.tires.base import trail_output
 
@@ -34,3 +37,14 @@ def linear(fz, kappa, alpha, cornering_stiffness, slip_stiffness, mu=None, trail
     shape = np.broadcast_shapes(np.shape(fx), np.shape(fz))
     fx, fy = np.broadcast_to(fx, shape), np.broadcast_to(fy, shape)
     return trail_output(fx, fy, trail, cornering_stiffness, slip_stiffness, mu)
+
+
+@njit(cache=True, error_model="numpy")
+def linear_point(fz, kappa, alpha, cornering_stiffness, slip_stiffness, mu, trail):
+    """Compiled scalar twin of :func:`linear` (``mu`` <= 0: no saturation): returns ``(fx, fy, mz)``."""
+    fx, fy = slip_stiffness * kappa, -cornering_stiffness * alpha
+    demand = math.hypot(fx, fy)
+    limit = mu * max(fz, 0.0)
+    if mu > 0.0 and demand > limit:
+        fx, fy = fx * limit / demand, fy * limit / demand
+    return fx, fy, -trail * fy

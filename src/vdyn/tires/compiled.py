@@ -1,0 +1,63 @@
+"""Tires for compiled kernels: a kind code and a parameter vector per tire, and one compiled dispatcher.
+
+``compiled_tire(tire_or_spec, side)`` packs a tire; ``tire_force(kind, p, fz, kappa, alpha, vx)`` returns
+``(fx, fy, mz)`` [N, N, N m] in ISO-W axes for one tire at load ``fz`` [N], slip ``kappa`` [-], slip angle
+``alpha`` [rad] and speed ``vx`` [m/s], with no Python objects involved.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from vdyn.errors import ModelError
+from vdyn.params.tires import MagicFormulaSpec
+from vdyn.tires.brush import brush_point
+from vdyn.tires.dugoff import dugoff_point
+from vdyn.tires.linear import linear_point
+from vdyn.tires.magic_formula.coefficients import N_PARAMETERS
+from vdyn.tires.magic_formula.kernel import mf_point
+
+LINEAR, MAGIC_FORMULA, BRUSH, DUGOFF = 0, 1, 2, 3
+#: Length of every packed parameter vector (the Magic Formula's is the longest).
+VECTOR_LENGTH = N_PARAMETERS
+
+
+def compiled_tire(spec, side="LEFT"):
+    """``(kind, vector)`` of a tire specification (:mod:`vdyn.params.tires`) mounted on ``side``."""
+    vector = np.zeros(VECTOR_LENGTH)
+    if isinstance(spec, MagicFormulaSpec):
+        from vdyn.tires.vehicle import build_tire
+
+        return MAGIC_FORMULA, build_tire(spec).mirrored(side).vector
+    values = {
+        "linear": lambda s: (LINEAR, [s.cornering_stiffness, s.slip_stiffness, s.mu or 0.0, s.trail]),
+        "fiala": lambda s: (BRUSH, [s.slip_stiffness, s.cornering_stiffness, s.mu, s.mu, s.half_length, math.inf]),
+        "brush": lambda s: (
+            BRUSH,
+            [2 * s.tread_stiffness * s.half_length**2] * 2 + [s.mu, s.mu, s.half_length, math.inf],
+        ),
+        "gim": lambda s: (
+            BRUSH,
+            [s.slip_stiffness, s.cornering_stiffness, s.mu_x, s.mu_y, s.half_length, s.lateral_stiffness or math.inf],
+        ),
+        "dugoff": lambda s: (DUGOFF, [s.cornering_stiffness, s.slip_stiffness, s.mu, s.friction_reduction, s.trail]),
+    }
+    if spec.model not in values:
+        raise ModelError(f"tire model {spec.model!r} has no compiled path")
+    kind, parameters = values[spec.model](spec)
+    vector[: len(parameters)] = parameters
+    return kind, vector
+
+
+@njit(cache=True, error_model="numpy")
+def tire_force(kind, p, fz, kappa, alpha, vx):
+    """Forces and aligning moment of one tire, ISO-W: ``(fx, fy, mz)`` [N, N, N m]."""
+    if kind == MAGIC_FORMULA:
+        out = mf_point(p, fz, kappa, alpha, 0.0, vx, 0.0, 0.0, False)
+        return out[0], out[1], out[2]
+    if kind == BRUSH:
+        return brush_point(fz, kappa, alpha, p[0], p[1], p[2], p[3], p[4], p[5])
+    if kind == DUGOFF:
+        return dugoff_point(fz, kappa, alpha, p[0], p[1], p[2], p[3], vx, p[4])
+    return linear_point(fz, kappa, alpha, p[0], p[1], p[2], p[3])
