@@ -18,6 +18,7 @@ import time
 import numpy as np
 
 import vdyn
+import vdyn.params
 
 DURATION = 10.0
 TARGET_REAL_TIME = 3000.0
@@ -100,6 +101,34 @@ def commonroad_side_by_side(ours_factor):
     )
 
 
+def batch_throughput(variants=1000):
+    """Runs per second of a batch of variants on one core and on all cores (target: 1.8x on 2 cores)."""
+    import copy
+
+    import numba
+
+    from vdyn.params import load_vehicle
+    from vdyn.sim import simulate_batch
+
+    base = load_vehicle("sedan_mf").model_dump(exclude_none=True)
+    rng = np.random.default_rng(0)
+    vehicles = []
+    for _ in range(variants):
+        data = copy.deepcopy(base)
+        data["units"][0]["mass"] *= rng.uniform(0.85, 1.15)
+        data["units"][0]["yaw_inertia"] *= rng.uniform(0.85, 1.15)
+        vehicles.append(vdyn.params.vehicle_from_dict(data))
+    speeds = rng.uniform(15.0, 30.0, variants)
+    rates = {}
+    for threads in (1, numba.config.NUMBA_NUM_THREADS):
+        numba.set_num_threads(threads)
+        wall, _ = timed(lambda: simulate_batch(vehicles, speed=speeds, steer=sine, duration=DURATION, dt=1e-2), 1)
+        rates[threads] = variants / wall
+        print(f"batch of {variants} MF 6.1 variants, 10 s at 10 ms, {threads} thread(s): {rates[threads]:7.1f} runs/s")
+    cores = max(rates)
+    print(f"speed-up on {cores} cores: {rates[cores] / rates[1]:.2f}x (target 1.8x on 2 cores)")
+
+
 if __name__ == "__main__":
     import warnings
 
@@ -108,3 +137,4 @@ if __name__ == "__main__":
     vdyn.simulate("sedan_mf", duration=0.01)
     print(f"first call (compile or cache load) and tire loading: {time.perf_counter() - start:.2f} s")
     commonroad_side_by_side(vdyn_table())
+    batch_throughput()

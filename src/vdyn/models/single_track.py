@@ -25,7 +25,7 @@ Integration: classical Runge-Kutta (4th order) at a fixed step, compiled.
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from vdyn.tires.compiled import tire_force
 
@@ -117,3 +117,15 @@ def integrate(state0, steer, dt, p, axles, mf_left, mf_right, spin_limit, states
         state = state + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         ax_prev = ax
     return n + 1, 0, -1, lift_off
+
+
+@njit(parallel=True, **JIT)
+def integrate_batch(state0, steer, dt, p, axles, left, right, spin_limit, states, accelerations, axle_channels, report):
+    """:func:`integrate` for many variants (first axis of every array) over all cores; ``report`` (variants x 4)
+    receives ``(steps done, event code, event step, lift-off step)`` of each."""
+    for v in prange(state0.shape[0]):
+        done, code, at, lift = integrate(
+            state0[v], steer[v], dt, p[v], axles[v], left[v], right[v], spin_limit, states[v], accelerations[v],
+            axle_channels[v],
+        )  # fmt: skip
+        report[v, 0], report[v, 1], report[v, 2], report[v, 3] = done, code, at, lift

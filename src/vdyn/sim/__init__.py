@@ -1,6 +1,6 @@
 """Simulation core: running vehicle models in time, results with units and events."""
 
 from vdyn.sim.result import Event, Result
-from vdyn.sim.simulate import simulate
+from vdyn.sim.simulate import simulate, simulate_batch
 
-__all__ = ["Event", "Result", "simulate"]
+__all__ = ["Event", "Result", "simulate", "simulate_batch"]

@@ -2,11 +2,12 @@
 
 import math
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 
 from vdyn import __version__
-from vdyn.errors import ModelError, SimulationError
+from vdyn.errors import ModelError, SimulationError, VdynError
 from vdyn.models import single_track
 from vdyn.params import load_vehicle
 from vdyn.params.schema import Vehicle
@@ -15,6 +16,9 @@ from vdyn.sim.result import Event, Result
 from vdyn.tires.compiled import VECTOR_LENGTH, compiled_tire
 
 MODELS = ("single_track",)
+CHANNEL_UNITS = {"x": "m", "y": "m", "yaw": "rad", "vx": "m/s", "vy": "m/s", "yaw_rate": "rad/s",
+                 "lateral_acceleration": "m/s^2", "longitudinal_acceleration": "m/s^2", "sideslip": "rad",
+                 "steer": "rad"}  # fmt: skip
 #: Gain of the built-in speed holder [1/s].
 SPEED_GAIN = 5.0
 #: Side slip beyond which a run stops with a spin-out event [rad].
@@ -158,6 +162,42 @@ def simulate(
         steer`` and per axle ``fz_<i>, fy_<i>, mz_<i>, slip_angle_<i>`` (i from 1, front to rear as in the file),
         SI units; events ``divergence``, ``spin_out`` (terminal) and ``wheel_lift_off``.
     """
+    setup = _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method)
+    states = np.zeros((setup.steps + 1, single_track.N_STATES))
+    accelerations = np.zeros((setup.steps + 1, 2))
+    axle_channels = np.zeros((setup.steps + 1, 4, len(setup.axles)))
+    if method == "reference":
+        states, accelerations, axle_channels, done = _reference_integration(
+            setup.state0, steer, setup.steer, dt, setup.steps, setup.params, setup.axles, setup.left, setup.right
+        )
+        report = (done, 0, -1, -1)
+    else:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            report = single_track.integrate(
+                setup.state0, setup.steer, dt, setup.params, setup.axles, setup.left, setup.right, SPIN_OUT_SIDESLIP,
+                states, accelerations, axle_channels,
+            )  # fmt: skip
+    return _result(setup, report, states, accelerations, axle_channels)
+
+
+@dataclass
+class _Setup:
+    """Everything a run needs, checked: the vehicle, the kernel's arrays and the metadata."""
+
+    vehicle: Vehicle
+    steps: int
+    dt: float
+    steer: np.ndarray
+    state0: np.ndarray
+    params: np.ndarray
+    axles: np.ndarray
+    left: np.ndarray
+    right: np.ndarray
+    metadata: dict
+
+
+def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method) -> _Setup:
     if not isinstance(vehicle, Vehicle):
         vehicle = load_vehicle(vehicle)
     if model not in MODELS:
@@ -169,56 +209,8 @@ def simulate(
     if not speed > 0 or not duration > 0 or not dt > 0:
         raise SimulationError(f"speed = {speed}, duration = {duration}, dt = {dt}: all must be > 0")
     steps = int(round(duration / dt))
-    steer_values = _steer_samples(steer, dt, steps)
     axles, left, right, determinate = _axle_table(vehicle)
     unit = vehicle.units[0]
-    params = np.array([unit.mass, unit.yaw_inertia, unit.cg_height or 0.0, float(hold_speed), speed, SPEED_GAIN])
-    state0 = np.array([0.0, 0.0, 0.0, speed, 0.0, 0.0])
-    states = np.zeros((steps + 1, single_track.N_STATES))
-    accelerations = np.zeros((steps + 1, 2))
-    axle_channels = np.zeros((steps + 1, 4, len(axles)))
-    if method == "reference":
-        states, accelerations, axle_channels, done = _reference_integration(
-            state0, steer, steer_values, dt, steps, params, axles, left, right
-        )
-        code, event_step, lift_off = 0, -1, -1
-    else:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            done, code, event_step, lift_off = single_track.integrate(
-                state0, steer_values, dt, params, axles, left, right, SPIN_OUT_SIDESLIP, states, accelerations,
-                axle_channels,
-            )  # fmt: skip
-    time = np.arange(done) * dt
-    states, accelerations, axle_channels = states[:done], accelerations[:done], axle_channels[:done]
-    channels = {
-        "x": states[:, 0],
-        "y": states[:, 1],
-        "yaw": states[:, 2],
-        "vx": states[:, 3],
-        "vy": states[:, 4],
-        "yaw_rate": states[:, 5],
-        "lateral_acceleration": accelerations[:, 1],
-        "longitudinal_acceleration": accelerations[:, 0],
-        "sideslip": np.arctan2(states[:, 4], np.abs(states[:, 3])),
-        "steer": steer_values[: 2 * done : 2],
-    }
-    units = {"x": "m", "y": "m", "yaw": "rad", "vx": "m/s", "vy": "m/s", "yaw_rate": "rad/s",
-             "lateral_acceleration": "m/s^2", "longitudinal_acceleration": "m/s^2", "sideslip": "rad",
-             "steer": "rad"}  # fmt: skip
-    for i in range(len(axles)):
-        for row, (name, unit_name) in enumerate((("fz", "N"), ("fy", "N"), ("mz", "N m"), ("slip_angle", "rad"))):
-            channels[f"{name}_{i + 1}"] = axle_channels[:, row, i]
-            units[f"{name}_{i + 1}"] = unit_name
-    events = []
-    if lift_off >= 0:
-        events.append(Event("wheel_lift_off", lift_off * dt, False, "an axle load reached zero"))
-    if code == single_track.DIVERGENCE:
-        events.append(Event("divergence", event_step * dt, True, "non-finite state; the run stopped"))
-    elif code == single_track.SPIN_OUT:
-        events.append(
-            Event("spin_out", event_step * dt, True, f"side slip beyond {math.degrees(SPIN_OUT_SIDESLIP):.0f} deg")
-        )
     metadata = {
         "vehicle": vehicle.name,
         "model": model,
@@ -231,4 +223,127 @@ def simulate(
         "load_transfer": bool(determinate and unit.cg_height),
         "vdyn_version": __version__,
     }
-    return Result(time, channels, units, metadata, events)
+    return _Setup(
+        vehicle=vehicle,
+        steps=steps,
+        dt=dt,
+        steer=_steer_samples(steer, dt, steps),
+        state0=np.array([0.0, 0.0, 0.0, speed, 0.0, 0.0]),
+        params=np.array([unit.mass, unit.yaw_inertia, unit.cg_height or 0.0, float(hold_speed), speed, SPEED_GAIN]),
+        axles=axles,
+        left=left,
+        right=right,
+        metadata=metadata,
+    )
+
+
+def _result(setup: _Setup, report, states, accelerations, axle_channels) -> Result:
+    done, code, event_step, lift_off = (int(value) for value in report)
+    dt = setup.dt
+    time = np.arange(done) * dt
+    states, accelerations = states[:done], accelerations[:done]
+    channels = {
+        "x": states[:, 0],
+        "y": states[:, 1],
+        "yaw": states[:, 2],
+        "vx": states[:, 3],
+        "vy": states[:, 4],
+        "yaw_rate": states[:, 5],
+        "lateral_acceleration": accelerations[:, 1],
+        "longitudinal_acceleration": accelerations[:, 0],
+        "sideslip": np.arctan2(states[:, 4], np.abs(states[:, 3])),
+        "steer": setup.steer[: 2 * done : 2],
+    }
+    units = dict(CHANNEL_UNITS)
+    n_axles = len(setup.vehicle.units[0].axles)
+    for i in range(n_axles):
+        for row, (name, unit_name) in enumerate((("fz", "N"), ("fy", "N"), ("mz", "N m"), ("slip_angle", "rad"))):
+            channels[f"{name}_{i + 1}"] = axle_channels[:done, row, i]
+            units[f"{name}_{i + 1}"] = unit_name
+    events = []
+    if lift_off >= 0:
+        events.append(Event("wheel_lift_off", lift_off * dt, False, "an axle load reached zero"))
+    if code == single_track.DIVERGENCE:
+        events.append(Event("divergence", event_step * dt, True, "non-finite state; the run stopped"))
+    elif code == single_track.SPIN_OUT:
+        events.append(
+            Event("spin_out", event_step * dt, True, f"side slip beyond {math.degrees(SPIN_OUT_SIDESLIP):.0f} deg")
+        )
+    return Result(time, channels, units, dict(setup.metadata), events)
+
+
+def simulate_batch(vehicles, speed=20.0, steer=None, duration=5.0, dt=1e-3, hold_speed=True, model="single_track"):
+    """Simulate many variants at once, spread over all cores; each result equals its single :func:`simulate` run.
+
+    Parameters
+    ----------
+    vehicles : sequence of (Vehicle or str)
+        The variants (single units; their axle counts may differ).
+    speed : float or sequence of float
+        Speed of all variants or of each [m/s].
+    steer : input or sequence of inputs, optional
+        One steer input for all (a callable or a ``(times, values)`` pair) or a list with one per variant.
+    duration, dt, hold_speed, model
+        As for :func:`simulate` (common to all variants).
+
+    Returns
+    -------
+    list of Result
+        In the order of ``vehicles``. A variant that cannot be set up gets an empty result with a terminal
+        ``setup_error`` event naming the problem; the others run. Memory: about
+        ``variants x duration/dt x (8 + 4 x axles) x 8`` bytes.
+    """
+    count = len(vehicles)
+    speeds = np.broadcast_to(np.asarray(speed, dtype=float), (count,))
+    steers = list(steer) if isinstance(steer, list) else [steer] * count
+    if len(steers) != count:
+        raise SimulationError(f"steer: {len(steers)} inputs for {count} variants")
+    setups, failures = [], {}
+    for index, (vehicle, speed_v, steer_v) in enumerate(zip(vehicles, speeds, steers, strict=True)):
+        try:
+            setups.append(_setup(vehicle, model, float(speed_v), steer_v, duration, dt, hold_speed, "rk4"))
+        except VdynError as exc:
+            failures[index] = str(exc)
+            setups.append(None)
+    ready = [setup for setup in setups if setup is not None]
+    results = []
+    if ready:
+        steps = ready[0].steps
+        width = max(len(setup.axles) for setup in ready)
+        n = len(ready)
+        axles = np.zeros((n, width, 7))
+        axles[:, :, 2] = 2.0  # null axles: no stiffness, two tires, a nominal load (no lift-off, no division by zero)
+        axles[:, :, 3] = 1.0
+        axles[:, :, 5] = single_track.AXLE_STIFFNESS
+        left = np.zeros((n, width, VECTOR_LENGTH))
+        right = np.zeros((n, width, VECTOR_LENGTH))
+        for v, setup in enumerate(ready):
+            a = len(setup.axles)
+            axles[v, :a], left[v, :a], right[v, :a] = setup.axles, setup.left, setup.right
+        states = np.zeros((n, steps + 1, single_track.N_STATES))
+        accelerations = np.zeros((n, steps + 1, 2))
+        channels = np.zeros((n, steps + 1, 4, width))
+        report = np.zeros((n, 4), dtype=np.int64)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            single_track.integrate_batch(
+                np.array([setup.state0 for setup in ready]), np.array([setup.steer for setup in ready]), dt,
+                np.array([setup.params for setup in ready]), axles, left, right, SPIN_OUT_SIDESLIP, states,
+                accelerations, channels, report,
+            )  # fmt: skip
+        results = [_result(setup, report[v], states[v], accelerations[v], channels[v]) for v, setup in enumerate(ready)]
+    output, ready_results = [], iter(results)
+    for index in range(count):
+        if index in failures:
+            output.append(
+                Result(
+                    np.zeros(0),
+                    {},
+                    {},
+                    {"vehicle": str(vehicles[index])},
+                    [Event("setup_error", 0.0, True, failures[index])],
+                )
+            )
+        else:
+            output.append(next(ready_results))
+    return output

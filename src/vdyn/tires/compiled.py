@@ -6,6 +6,7 @@
 """
 
 import math
+from functools import lru_cache
 
 import numpy as np
 from numba import njit
@@ -23,13 +24,20 @@ LINEAR, MAGIC_FORMULA, BRUSH, DUGOFF = 0, 1, 2, 3
 VECTOR_LENGTH = N_PARAMETERS
 
 
+@lru_cache(maxsize=128)
+def _magic_formula_vector(spec: MagicFormulaSpec, side: str) -> np.ndarray:
+    from vdyn.tires.vehicle import build_tire
+
+    vector = build_tire(spec).mirrored(side).vector
+    vector.flags.writeable = False
+    return vector
+
+
 def compiled_tire(spec, side="LEFT"):
     """``(kind, vector)`` of a tire specification (:mod:`vdyn.params.tires`) mounted on ``side``."""
     vector = np.zeros(VECTOR_LENGTH)
     if isinstance(spec, MagicFormulaSpec):
-        from vdyn.tires.vehicle import build_tire
-
-        return MAGIC_FORMULA, build_tire(spec).mirrored(side).vector
+        return MAGIC_FORMULA, _magic_formula_vector(spec, side)
     values = {
         "linear": lambda s: (LINEAR, [s.cornering_stiffness, s.slip_stiffness, s.mu or 0.0, s.trail]),
         "fiala": lambda s: (BRUSH, [s.slip_stiffness, s.cornering_stiffness, s.mu, s.mu, s.half_length, math.inf]),
