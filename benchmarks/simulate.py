@@ -1,7 +1,7 @@
 """Single-track simulation speed: real-time factor and yaw-rate error against the adaptive reference.
 
 Manoeuvres (10 s, bundled sedan on linear and on MF 6.1 tires): a sine steer at 20 m/s (0.5 Hz, 2 deg road
-wheel) and an open-loop double lane change (two full sine periods of opposite sign, 72 km/h). For each fixed
+wheel) and an open-loop double lane change (a full sine period of steer and then its negative). For each fixed
 step it prints the real-time factor (simulated / wall time) and the maximum yaw-rate error as a fraction of
 its peak, against ``method="reference"`` (DOP853, rtol 1e-10). With CommonRoad's vehicle models installed
 (``pip install commonroad-vehicle-models``) it also times their single-track and multibody models integrated
@@ -29,8 +29,9 @@ def sine(t):
 
 
 def lane_change(t):
+    """Open-loop double lane change: one full sine period of steer, then its negative (over and back)."""
     wave = math.radians(2.0) * np.sin(2 * np.pi * 0.4 * (t - 1.0))
-    return np.where((t >= 1.0) & (t < 3.5), wave, 0.0)
+    return np.where((t >= 1.0) & (t < 3.5), wave, np.where((t >= 3.5) & (t < 6.0), -wave, 0.0))
 
 
 def timed(function, repeats=3):

@@ -124,3 +124,26 @@ def test_console_script_help_tells_the_story():
     result = subprocess.run(["vdyn", "--help"], capture_output=True, text=True, check=True)
     for word in ("analyze", "check", "vehicles"):
         assert word in result.stdout
+
+
+def test_simulate_json_summary_and_files(tmp_path):
+    result = run("simulate", "sedan", "--speed", "20", "--units", "mps", "--steer", "step", "--amplitude", "0.5",
+                 "--duration", "6", "--dt", "0.005", "--json", "--out", str(tmp_path))  # fmt: skip
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    from vdyn.linear import steady_state_handling
+
+    gain = steady_state_handling(load_vehicle("sedan")).gains(20.0)["yaw_rate"]
+    assert data["final_yaw_rate"] == pytest.approx(gain * 0.5 * 3.141592653589793 / 180, rel=0.01)
+    assert data["events"] == []
+    assert {path.name for path in tmp_path.iterdir()} == {"run.csv", "run.parquet", "run.png"}
+
+
+def test_simulate_table_reports_events():
+    result = run("simulate", "sports_coupe", "--speed", "160", "--amplitude", "1", "--duration", "10")
+    assert result.exit_code == 0 and "spin_out" in result.stdout
+
+
+def test_simulate_rejects_combinations_without_traceback():
+    result = run("simulate", "tractor_semitrailer")
+    assert result.exit_code == 1 and "single units" in result.stderr

@@ -25,8 +25,9 @@ app = typer.Typer(
         "Describe a vehicle in a YAML file (or pick a bundled one with `vdyn vehicles`), check it with "
         "`vdyn check`, and see how it handles with `vdyn analyze`: understeer gradient, characteristic and "
         "critical speed, yaw-rate gains, natural frequency and damping, step-response metrics, and for "
-        "tractor-semitrailers and A-doubles the jackknife / sway onset. `vdyn tire` reads Magic Formula "
-        "property files: coefficients and their check, curves, point evaluation."
+        "tractor-semitrailers and A-doubles the jackknife / sway onset. `vdyn simulate` runs the nonlinear "
+        "single-track model; `vdyn tire` reads Magic Formula property files: coefficients and their check, curves, "
+        "point evaluation."
     ),
     no_args_is_help=True,
     add_completion=False,
@@ -261,6 +262,104 @@ def check(vehicle: VehicleArg):
             f"{hitch.x_trailing:+.3f} m on unit {k + 2}; static load {_fmt(loads.hitches[k], 1e-3, 4)} kN"
         )
     console.print(f"effective wheelbase (steady turning, lead unit): {handling.effective_wheelbase:.4f} m")
+
+
+class SteerProfile(StrEnum):
+    step = "step"
+    sine = "sine"
+    lane_change = "lane-change"
+    double_lane_change = "double-lane-change"
+
+
+def steer_profile(profile: SteerProfile, amplitude, frequency, start):
+    """Open-loop steer input [rad] of time: a step, a sine, a lane change (one full sine period: one lane over)
+    or a double lane change (that period, then its negative: over and back)."""
+    import numpy as np
+
+    def step(t):
+        return np.where(t >= start, amplitude, 0.0)
+
+    def sine(t):
+        return np.where(t >= start, amplitude * np.sin(2 * np.pi * frequency * (t - start)), 0.0)
+
+    period = 1.0 / frequency
+
+    def lane_change(t):
+        return np.where(t < start + period, sine(t), 0.0)
+
+    def double_lane_change(t):
+        return np.where(t < start + period, sine(t), -lane_change(t - period))
+
+    profiles = {
+        SteerProfile.step: step,
+        SteerProfile.sine: sine,
+        SteerProfile.lane_change: lane_change,
+        SteerProfile.double_lane_change: double_lane_change,
+    }
+    return profiles[profile]
+
+
+@app.command("simulate")
+@user_errors
+def simulate_command(
+    vehicle: VehicleArg,
+    speed: Annotated[float, typer.Option(help="Forward speed (held).")] = 80.0,
+    units: Annotated[SpeedUnit, typer.Option(help="Unit of --speed.")] = SpeedUnit.kph,
+    steer: Annotated[SteerProfile, typer.Option(help="Open-loop steer input.")] = SteerProfile.step,
+    amplitude: Annotated[float, typer.Option(help="Road-wheel steer amplitude [deg].")] = 1.0,
+    frequency: Annotated[float, typer.Option(help="Frequency of sine and lane change [Hz].")] = 0.5,
+    start: Annotated[float, typer.Option(help="Start of the input [s].")] = 1.0,
+    duration: Annotated[float, typer.Option(help="Simulated time [s].")] = 10.0,
+    dt: Annotated[float, typer.Option(help="Integration step [s].")] = 1e-3,
+    out: Annotated[Path | None, typer.Option(help="Write run.csv, run.parquet and run.png here.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print a JSON summary.")] = False,
+):
+    """Nonlinear single-track simulation under an open-loop steer input: summary, time histories, plot."""
+    import numpy as np
+
+    from vdyn.sim import simulate
+
+    speed_mps = parse_speeds(str(speed), units)[0]
+    result = simulate(
+        vehicle,
+        speed=speed_mps,
+        steer=steer_profile(steer, amplitude * DEG, frequency, start),
+        duration=duration,
+        dt=dt,
+    )
+    summary = {
+        "vehicle": result.metadata["vehicle"],
+        "speed": speed_mps,
+        "duration_simulated": float(result.time[-1]) if len(result.time) else 0.0,
+        "peak_yaw_rate": float(np.max(np.abs(result["yaw_rate"]))),
+        "peak_lateral_acceleration": float(np.max(np.abs(result["lateral_acceleration"]))),
+        "peak_sideslip": float(np.max(np.abs(result["sideslip"]))),
+        "final_yaw_rate": float(result["yaw_rate"][-1]),
+        "events": [{"name": event.name, "time": event.time, "detail": event.detail} for event in result.events],
+    }
+    if out is not None:
+        from vdyn.plots.sim import write_time_histories
+
+        out.mkdir(parents=True, exist_ok=True)
+        result.to_csv(out / "run.csv")
+        result.to_parquet(out / "run.parquet")
+        write_time_histories(result, out / "run.png", f"{summary['vehicle']}: {steer.value} steer")
+    if as_json:
+        print(json.dumps(summary, indent=2))
+        return
+    table = Table(
+        show_header=False, box=None, title=f"{summary['vehicle']}: {steer.value} steer at {speed:g} {units.value}"
+    )
+    table.add_row("peak yaw rate", f"{summary['peak_yaw_rate'] / DEG:.4g} deg/s")
+    table.add_row(
+        "peak lateral acceleration",
+        f"{summary['peak_lateral_acceleration']:.4g} m/s^2 = {summary['peak_lateral_acceleration'] / G:.3g} g",
+    )
+    table.add_row("peak side slip", f"{summary['peak_sideslip'] / DEG:.4g} deg")
+    table.add_row("events", ", ".join(f"{e['name']} at {e['time']:.2f} s" for e in summary["events"]) or "none")
+    console.print(table)
+    if out is not None:
+        console.print(f"wrote run.csv, run.parquet and run.png to {out}")
 
 
 tire_app = typer.Typer(

@@ -90,13 +90,16 @@ def derivatives(state, delta, ax_prev, p, axles, mf_left, mf_right, out):
 
 
 @njit(**JIT)
-def integrate(state0, steer, dt, p, axles, mf_left, mf_right, spin_limit, states, accelerations, axle_channels):
+def integrate(
+    state0, steer, dt, p, axles, mf_left, mf_right, spin_limit, states, accelerations, axle_channels, ax0=0.0
+):
     """Fixed-step RK4 from ``state0``; ``steer`` holds the steer input at ``t_k`` and ``t_k + dt/2`` (2n+1
     samples). Fills ``states`` (n+1 x 6), ``accelerations`` (n+1 x 2) and ``axle_channels`` (n+1 x 4 x axles)
-    and returns ``(steps done, event code, event step, lift-off step)``; a terminal event stops the loop."""
+    and returns ``(steps done, event code, event step, lift-off step)``; a terminal event stops the loop.
+    ``ax0`` [m/s^2] is the longitudinal acceleration before the first step (for a run continued in chunks)."""
     n = (steer.shape[0] - 1) // 2
     state = state0.copy()
-    ax_prev = 0.0
+    ax_prev = ax0
     scratch = np.empty((4, axles.shape[0]))
     lift_off = -1
     for k in range(n + 1):

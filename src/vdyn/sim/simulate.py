@@ -130,7 +130,16 @@ def _reference_integration(state0, steer, steer_values, dt, steps, params, axles
 
 
 def simulate(
-    vehicle, model="single_track", speed=20.0, steer=None, duration=5.0, dt=1e-3, hold_speed=True, method="rk4"
+    vehicle,
+    model="single_track",
+    speed=20.0,
+    steer=None,
+    duration=5.0,
+    dt=1e-3,
+    hold_speed=True,
+    method="rk4",
+    controller=None,
+    control_rate=100.0,
 ):
     """Simulate a vehicle under a steer input.
 
@@ -154,6 +163,12 @@ def simulate(
     method : str
         ``rk4`` (fixed step, compiled) or ``reference`` (scipy's adaptive DOP853 at rtol 1e-10 on the same
         equations, sampled every ``dt``; slow, for verification; no events).
+    controller : callable, optional
+        ``controller(signals) -> commands`` called every ``1/control_rate`` seconds with the measured signals (a
+        dict of ``time`` and the state channels, SI) and returning a dict with ``steer`` [rad]: a steer command
+        added to ``steer`` and held until the next call. Plain Python (drivers, ESC, 4WS prototypes).
+    control_rate : float
+        Calls per second of ``controller`` [Hz]; the control period is rounded to whole steps.
 
     Returns
     -------
@@ -166,7 +181,11 @@ def simulate(
     states = np.zeros((setup.steps + 1, single_track.N_STATES))
     accelerations = np.zeros((setup.steps + 1, 2))
     axle_channels = np.zeros((setup.steps + 1, 4, len(setup.axles)))
-    if method == "reference":
+    if controller is not None:
+        if method != "rk4":
+            raise SimulationError("a controller runs with method='rk4'")
+        report = _closed_loop(setup, controller, control_rate, states, accelerations, axle_channels)
+    elif method == "reference":
         states, accelerations, axle_channels, done = _reference_integration(
             setup.state0, steer, setup.steer, dt, setup.steps, setup.params, setup.axles, setup.left, setup.right
         )
@@ -179,6 +198,40 @@ def simulate(
                 states, accelerations, axle_channels,
             )  # fmt: skip
     return _result(setup, report, states, accelerations, axle_channels)
+
+
+SIGNALS = ("x", "y", "yaw", "vx", "vy", "yaw_rate")
+
+
+def _closed_loop(setup, controller, control_rate, states, accelerations, axle_channels):
+    """Integrate in chunks of one control period, calling the Python controller between them."""
+    if not control_rate > 0:
+        raise SimulationError(f"control_rate = {control_rate}: must be > 0 Hz")
+    period = max(1, int(round(1.0 / (control_rate * setup.dt))))
+    open_loop = setup.steer.copy()
+    state, ax, start, lift_off = setup.state0.copy(), 0.0, 0, -1
+    while True:
+        signals = {"time": start * setup.dt, **dict(zip(SIGNALS, state.tolist(), strict=True))}
+        if start > 0:
+            signals |= {"lateral_acceleration": float(accelerations[start, 1])}
+        try:
+            command = float(controller(signals).get("steer", 0.0))
+        except Exception as exc:  # a user's controller: report it as a clear error
+            raise SimulationError(f"controller failed at t = {signals['time']:.3f} s: {exc}") from exc
+        stop = min(start + period, setup.steps)
+        setup.steer[2 * start : 2 * stop + 1] = open_loop[2 * start : 2 * stop + 1] + command
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            done, code, at, lift = single_track.integrate(
+                state, setup.steer[2 * start : 2 * stop + 1], setup.dt, setup.params, setup.axles, setup.left,
+                setup.right, SPIN_OUT_SIDESLIP, states[start : stop + 1], accelerations[start : stop + 1],
+                axle_channels[start : stop + 1], ax,
+            )  # fmt: skip
+        if lift >= 0 and lift_off < 0:
+            lift_off = start + lift
+        if code or stop == setup.steps:
+            return start + done, code, (start + at if code else -1), lift_off
+        state, ax, start = states[stop].copy(), float(accelerations[stop - 1, 0]), stop
 
 
 @dataclass
