@@ -146,4 +146,4 @@ def test_simulate_table_reports_events():
 
 def test_simulate_rejects_combinations_without_traceback():
     result = run("simulate", "tractor_semitrailer")
-    assert result.exit_code == 1 and "single units" in result.stderr
+    assert result.exit_code == 1 and "single units" in " ".join(result.stderr.split())
