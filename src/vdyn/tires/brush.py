@@ -46,7 +46,7 @@ def brush_forces(fz, kappa, alpha, slip_stiffness, cornering_stiffness, mu_x, mu
     # stiffness-weighted slip without the 1/(1 + kappa) factor: finite for a locked wheel (kappa = -1)
     demand_x, demand_y = slip_stiffness * kappa, cornering_stiffness * np.tan(alpha)
     demand = np.hypot(demand_x, demand_y)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         direction_x = np.where(demand > 0, demand_x / demand, 0.0)
         direction_y = np.where(demand > 0, demand_y / demand, 0.0)
         mu = np.where(
