@@ -10,11 +10,18 @@ Steer
     Each axle has a steer gain: its road-wheel angle per unit steer input ``delta`` (1 for a normal front axle,
     0 for an unsteered one, negative for counter-phase rear steer).
 
+Tire axes (ISO-W, the MF-Tyre standard)
+    At the contact point: x along the wheel heading, y left, z up. Longitudinal slip ``kappa = -V_sx / |V_x|``
+    (positive when driving); slip angle ``alpha`` with ``tan(alpha) = V_sy / |V_x|``, positive when the contact
+    patch slides to the left, so a normal tire gives ``F_y < 0`` and ``dF_y/dalpha < 0``. The tire layer
+    (:mod:`vdyn.tires`) works in these axes.
+
 Linear-model slip angle (vehicle convention)
     ``alpha = steer * delta - (v + x * r) / u`` for an axle at position ``x`` on a unit with lateral velocity
     ``v`` at its CG and forward speed ``u``. With a positive cornering stiffness ``C`` the lateral force is
-    ``F_y = C * alpha``, positive to the left. (The Magic Formula's ISO-W tire axes use the opposite sign of
-    slip angle; the tire layer converts at its edge.)
+    ``F_y = C * alpha``, positive to the left: ``alpha_vehicle = -alpha_ISO-W`` and
+    ``C = -dF_y/dalpha_ISO-W`` (:func:`vehicle_cornering_stiffness`); the aligning moment ``M_z = -C_M alpha``
+    with ``C_M = dM_z/dalpha_ISO-W``.
 
 Side-slip angle
     ``beta = v / u`` at the CG (linearised ``atan(v/u)``), positive when the velocity points left of the x axis.
@@ -28,20 +35,7 @@ Lateral acceleration
 """
 
 
-def axle_slip_angle(steer_angle, lateral_velocity, yaw_rate, x, speed):
-    """Linear slip angle of an axle in the vehicle convention [rad].
-
-    Parameters
-    ----------
-    steer_angle : numeric
-        Road-wheel angle of the axle [rad], positive to the left.
-    lateral_velocity : numeric
-        Lateral velocity of the unit at its CG [m/s].
-    yaw_rate : numeric
-        Yaw rate of the unit [rad/s].
-    x : numeric
-        Axle position relative to the unit's CG, positive forward [m].
-    speed : numeric
-        Forward speed [m/s], non-zero.
-    """
-    return steer_angle - (lateral_velocity + x * yaw_rate) / speed
+def vehicle_cornering_stiffness(iso_slope):
+    """Cornering stiffness in the vehicle convention (positive for a normal tire) from the ISO-W slope
+    ``dFy/dalpha`` [N/rad]; the slip angles of the two conventions have opposite signs."""
+    return -iso_slope

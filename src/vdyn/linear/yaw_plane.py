@@ -197,7 +197,6 @@ class YawPlaneModel:
         self.tire_steer = p.T @ k_delta
         self.mass_moment = p.T @ mass_moment
         self.difference = q.T @ difference @ p
-        self.unit_group = group
 
     @property
     def n_speeds(self) -> int:

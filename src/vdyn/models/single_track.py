@@ -30,11 +30,11 @@ from numba import njit, prange
 from vdyn.tires.compiled import tire_force
 
 JIT = {"cache": True, "error_model": "numpy"}
-#: Axle tire kinds: a whole-axle cornering stiffness, or tires (left/right packed by vdyn.tires.compiled).
-AXLE_STIFFNESS, TIRES = -1, 0
+#: Axle kind of a whole-axle cornering stiffness (linear axle); tire kinds of vdyn.tires.compiled are >= 0.
+AXLE_STIFFNESS = -1
 N_STATES = 6
-#: Event codes of the kernel.
-DIVERGENCE, SPIN_OUT, LIFT_OFF = 1, 2, 3
+#: Terminal event codes of the kernel (lift-off is reported separately, it does not stop a run).
+DIVERGENCE, SPIN_OUT = 1, 2
 
 
 @njit(**JIT)

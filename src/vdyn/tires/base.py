@@ -10,6 +10,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from vdyn.conventions import vehicle_cornering_stiffness
+
 
 @dataclass(frozen=True)
 class TireOutput:
@@ -98,4 +100,4 @@ class TireModel:
 
     def cornering_stiffness(self, fz) -> np.ndarray:
         """Cornering stiffness in the vehicle convention, positive, at load ``fz`` [N] -> [N/rad]."""
-        return -np.asarray(self.evaluate(fz, 0.0, 0.0).cornering_stiffness)
+        return vehicle_cornering_stiffness(np.asarray(self.evaluate(fz, 0.0, 0.0).cornering_stiffness))

@@ -4,6 +4,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from vdyn.conventions import vehicle_cornering_stiffness
 from vdyn.errors import ParameterError
 from vdyn.params.schema import Vehicle
 from vdyn.params.static import static_loads
@@ -30,7 +31,8 @@ def build_tire(spec) -> TireModel:
 
 def _slip_derivatives(tire: TireModel, load):
     step = tire.evaluate(np.array([load, load]), 0.0, np.array([SLIP_STEP, -SLIP_STEP]))
-    return -(step.fy[0] - step.fy[1]) / (2 * SLIP_STEP), (step.mz[0] - step.mz[1]) / (2 * SLIP_STEP)
+    slope = (step.fy[0] - step.fy[1]) / (2 * SLIP_STEP)
+    return vehicle_cornering_stiffness(slope), (step.mz[0] - step.mz[1]) / (2 * SLIP_STEP)
 
 
 def cornering_stiffness_at_load(tire: TireModel, load) -> float:

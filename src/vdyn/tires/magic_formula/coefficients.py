@@ -306,22 +306,3 @@ DERIVED = ("MIRROR", "VERSION")
 #: Index of every parameter in a parameter vector.
 C = enum.IntEnum("C", [(name, i) for i, name in enumerate([*PARAMETERS, *DERIVED])])
 N_PARAMETERS = len(C)
-
-#: Sections whose keys are text or integers, not MF parameters (kept as metadata).
-TEXT_KEYS = {
-    "FILE_TYPE",
-    "FILE_VERSION",
-    "FILE_FORMAT",
-    "PROPERTY_FILE_FORMAT",
-    "FUNCTION_NAME",
-    "FITTYP",
-    "TYRESIDE",
-    "USE_MODE",
-    "N_TIRE_STATES",
-    "USER_SUB_ID",
-    "SWITCH_INTEG",
-    "HMAX_LOCAL",
-    "TIME_SWITCH_INTEG",
-    "ENV_C1",
-    "ENV_C2",
-}

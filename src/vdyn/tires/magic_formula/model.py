@@ -176,42 +176,6 @@ class MagicFormulaTire(TireModel):
             **columns,
         )
 
-    # --- closed forms of the standard at zero camber (for checks and reports) -------------------------------
-
-    def _increments(self, fz, pressure=None):
-        p = self.parameters
-        fz0p = p["LFZO"] * p["FNOMIN"]
-        press = p["INFLPRES"] if pressure is None else pressure
-        return (np.asarray(fz, float) - fz0p) / fz0p, (press - p["NOMPRES"]) / p["NOMPRES"], fz0p
-
-    def cornering_stiffness_closed_form(self, fz, pressure=None):
-        """``K_ya = PKY1 Fz0' (1 + PPY1 dpi) sin(PKY4 atan(Fz / ((PKY2) (1 + PPY2 dpi) Fz0'))) LKY`` (4.E25) at
-        zero camber, ISO-W sign [N/rad]."""
-        p = self.parameters
-        _, dpi, fz0p = self._increments(fz, pressure)
-        ratio = np.asarray(fz, float) / fz0p / (p["PKY2"] * (1 + p["PPY2"] * dpi))
-        return p["PKY1"] * fz0p * (1 + p["PPY1"] * dpi) * np.sin(p["PKY4"] * np.arctan(ratio)) * p["LKY"]
-
-    def slip_stiffness_closed_form(self, fz, pressure=None):
-        """``K_xk = Fz (PKX1 + PKX2 dfz) exp(PKX3 dfz) (1 + PPX1 dpi + PPX2 dpi^2) LKX`` (4.E15) [N]."""
-        p = self.parameters
-        dfz, dpi, _ = self._increments(fz, pressure)
-        return (
-            np.asarray(fz, float)
-            * (p["PKX1"] + p["PKX2"] * dfz)
-            * np.exp(p["PKX3"] * dfz)
-            * (1 + p["PPX1"] * dpi + p["PPX2"] * dpi**2)
-            * p["LKX"]
-        )
-
-    def friction_closed_form(self, fz, pressure=None):
-        """Peak friction ``(mu_x, mu_y)`` at zero camber (4.E13, 4.E23) [-]."""
-        p = self.parameters
-        dfz, dpi, _ = self._increments(fz, pressure)
-        mu_x = (p["PDX1"] + p["PDX2"] * dfz) * (1 + p["PPX3"] * dpi + p["PPX4"] * dpi**2) * p["LMUX"]
-        mu_y = (p["PDY1"] + p["PDY2"] * dfz) * (1 + p["PPY3"] * dpi + p["PPY4"] * dpi**2) * p["LMUY"]
-        return mu_x, mu_y
-
 
 def _coefficients_of(version) -> set:
     """Names a file of ``version`` is expected to give (sections the equations read)."""
