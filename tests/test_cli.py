@@ -147,3 +147,8 @@ def test_simulate_table_reports_events():
 def test_simulate_rejects_combinations_without_traceback():
     result = run("simulate", "tractor_semitrailer")
     assert result.exit_code == 1 and "single units" in " ".join(result.stderr.split())
+
+
+def test_version():
+    result = run("--version")
+    assert result.exit_code == 0 and result.stdout.startswith("vdyn ")

@@ -37,6 +37,23 @@ console = Console()
 error_console = Console(stderr=True)
 
 
+def _show_version(value: bool):
+    if value:
+        from vdyn import __version__
+
+        console.print(f"vdyn {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_show_version, is_eager=True, help="Show the version and exit.")
+    ] = False,
+):
+    """vdyn: vehicle handling dynamics for cars and heavy trucks."""
+
+
 class SpeedUnit(StrEnum):
     kph = "kph"
     mps = "mps"
