@@ -147,11 +147,13 @@ def test_numerical_instability_stops_cleanly():
 def test_non_finite_state_is_a_divergence_event():
     vehicle = load_vehicle("sedan")
     axles, left, right, _ = _axle_table(vehicle)
-    params = np.array([1500.0, 2500.0, 0.0, 1.0, 20.0, 5.0])
-    states, accelerations, channels = np.zeros((11, 6)), np.zeros((11, 2)), np.zeros((11, 4, 2))
+    params = np.array([1500.0, 2500.0, 0.0, 1.0, 20.0, 5.0, 0.0])
+    states, accelerations = np.zeros((11, 6)), np.zeros((11, 2))
+    channels = np.zeros((11, single_track.N_AXLE_CHANNELS, 2))
     state0 = np.array([0.0, 0.0, 0.0, 20.0, np.nan, 0.0])
+    torques = np.zeros((21, 2))
     done, code, at, _ = single_track.integrate(
-        state0, np.zeros(21), 0.01, params, axles, left, right, 1.0, states, accelerations, channels
+        state0, np.zeros(21), torques, torques, 0.01, params, axles, left, right, 1.0, states, accelerations, channels
     )
     assert (done, code, at) == (0, single_track.DIVERGENCE, 0)
 

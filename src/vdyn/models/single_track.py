@@ -17,8 +17,9 @@ known exactly; coasting uses the previous step's).
     I_z \dot r = \sum_i x_i F_{y,i} \cos\delta_i + M_{z,i}.
 
 With ``hold_speed`` an ideal speed controller applies ``F_drive`` at the CG so that
-``dv_x/dt = k (v_set - v_x)``; without it the vehicle coasts. Not yet modelled here (see the issue notes):
-wheel-spin states and longitudinal slip, tire relaxation, aerodynamics.
+``dv_x/dt = k (v_set - v_x)``; without it the vehicle coasts. Optional wheel spin (see :func:`derivatives`) adds
+a wheel speed and a longitudinal tread deflection per axle, driven by drive and brake torques; the tire then
+works in combined slip. Not yet modelled: lateral tire relaxation, aerodynamics.
 Integration: classical Runge-Kutta (4th order) at a fixed step, compiled.
 """
 
@@ -32,38 +33,48 @@ from vdyn.tires.compiled import tire_force
 JIT = {"cache": True, "error_model": "numpy"}
 #: Axle kind of a whole-axle cornering stiffness (linear axle); tire kinds of vdyn.tires.compiled are >= 0.
 AXLE_STIFFNESS = -1
-N_STATES = 6
+N_STATES = 6  # without wheel spin; with it 6 + 2 x axles
+N_AXLE_CHANNELS = 7
+N_AXLE_COLUMNS = 12
 #: Terminal event codes of the kernel (lift-off is reported separately, it does not stop a run).
 DIVERGENCE, SPIN_OUT = 1, 2
 
 
 @njit(**JIT)
-def axle_force(kind, stiffness, count, left, right, fz, alpha, speed):
-    """Lateral force [N] and aligning moment [N m] of a whole axle (ISO-W) at axle load ``fz`` [N]: a linear
-    axle (``kind`` < 0) or ``count`` tires of compiled kind ``kind``, half with the ``left`` parameters and half
-    with the ``right`` ones."""
+def axle_force(kind, stiffness, count, left, right, fz, kappa, alpha, speed):
+    """Forces [N] and aligning moment [N m] of a whole axle (ISO-W) at axle load ``fz`` [N]: a linear axle
+    (``kind`` < 0, lateral only) or ``count`` tires of compiled kind ``kind``, half with the ``left`` parameters
+    and half with the ``right`` ones. Returns ``(fx, fy, mz)``."""
     if kind < 0:
-        return -stiffness * alpha, 0.0
+        return 0.0, -stiffness * alpha, 0.0
     per_tire = fz / count
-    left_force = tire_force(kind, left, per_tire, 0.0, alpha, speed)
-    right_force = tire_force(kind, right, per_tire, 0.0, alpha, speed)
-    return 0.5 * count * (left_force[1] + right_force[1]), 0.5 * count * (left_force[2] + right_force[2])
+    a = tire_force(kind, left, per_tire, kappa, alpha, speed)
+    b = tire_force(kind, right, per_tire, kappa, alpha, speed)
+    return 0.5 * count * (a[0] + b[0]), 0.5 * count * (a[1] + b[1]), 0.5 * count * (a[2] + b[2])
 
 
 @njit(**JIT)
-def derivatives(state, delta, ax_prev, p, axles, mf_left, mf_right, out):
-    """Time derivative of the state; writes per-axle load, lateral force, aligning moment, slip angle into
-    ``out`` (4 x axles) and returns ``(dstate, a_x, a_y)`` [state units / s, m/s^2, m/s^2].
+def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right, out):
+    """Time derivative of the state; writes per-axle load, lateral force, aligning moment, slip angle,
+    longitudinal force, longitudinal slip and wheel speed into ``out`` (7 x axles) and returns
+    ``(dstate, a_x, a_y)`` [state units / s, m/s^2, m/s^2].
 
-    ``p`` = (mass, yaw inertia, CG height, hold flag, set speed, speed gain); ``axles`` rows = (x, steer gain,
-    tire count, static load, load-transfer coefficient, tire kind, cornering stiffness).
+    ``p`` = (mass, yaw inertia, CG height, hold flag, set speed, speed gain, wheel-spin flag); ``axles`` rows =
+    (x, steer gain, tire count, static load, load-transfer coefficient, tire kind, cornering stiffness, wheel
+    radius, axle spin inertia, longitudinal relaxation length, low-speed tread damping, brake smoothing speed);
+    ``drive`` and ``brake`` are the axle torques [N m] (brake >= 0, opposing the spin). With wheel spin the
+    state continues with the wheel speed of each axle [rad/s] and then its tread deflection ``u`` [m]:
+    ``du/dt = (omega R - v) - |v| u / sigma`` and the tire sees ``kappa' = u / sigma`` (transient slip,
+    Pacejka 2012 sec. 7.2), finite at standstill.
     """
-    mass, inertia, height, hold, set_speed, gain = p[0], p[1], p[2], p[3], p[4], p[5]
+    mass, inertia, height, hold, set_speed, gain, spin = p[0], p[1], p[2], p[3], p[4], p[5], p[6]
     psi, vx, vy, r = state[2], state[3], state[4], state[5]
+    n = axles.shape[0]
+    dstate = np.empty(state.shape[0])
     if hold > 0.0:  # the speed holder fixes a_x before any tire force is known: exact load transfer
         ax_prev = gain * (set_speed - vx) - vy * r
     force_x = force_y = moment = 0.0
-    for i in range(axles.shape[0]):
+    for i in range(n):
         x, delta_i = axles[i, 0], axles[i, 1] * delta
         lateral = vy + x * r
         c, s = math.cos(delta_i), math.sin(delta_i)
@@ -71,15 +82,28 @@ def derivatives(state, delta, ax_prev, p, axles, mf_left, mf_right, out):
         v_lat = -vx * s + lateral * c
         alpha = math.atan2(v_lat, abs(v_long))
         fz = max(axles[i, 3] + axles[i, 4] * mass * ax_prev * height, 0.0)
-        fy, mz = axle_force(int(axles[i, 5]), axles[i, 6], axles[i, 2], mf_left[i], mf_right[i], fz, alpha, v_long)
-        force_x -= fy * s
-        force_y += fy * c
-        moment += x * fy * c + mz
+        kappa = omega = 0.0
+        if spin > 0.0:
+            radius, sigma = axles[i, 7], axles[i, 9]
+            omega, deflection = state[6 + i], state[6 + n + i]
+            kappa = deflection / sigma
+            slip_speed = omega * radius - v_long
+            dstate[6 + n + i] = slip_speed - abs(v_long) * deflection / sigma
+        fx, fy, mz = axle_force(
+            int(axles[i, 5]), axles[i, 6], axles[i, 2], mf_left[i], mf_right[i], fz, kappa, alpha, v_long
+        )
+        if spin > 0.0:  # tread damping that fades out by 1 m/s, and the wheel's spin equation
+            fx += axles[i, 10] * slip_speed * max(0.0, 1.0 - abs(v_long))
+            brake_torque = brake[i] * min(max(omega / axles[i, 11], -1.0), 1.0)
+            dstate[6 + i] = (drive[i] - brake_torque - radius * fx) / axles[i, 8]
+        force_x += fx * c - fy * s
+        force_y += fx * s + fy * c
+        moment += x * (fx * s + fy * c) + mz
         out[0, i], out[1, i], out[2, i], out[3, i] = fz, fy, mz, alpha
-    drive = mass * (gain * (set_speed - vx) - vy * r) - force_x if hold > 0.0 else 0.0
-    ax = (force_x + drive) / mass
+        out[4, i], out[5, i], out[6, i] = fx, kappa, omega
+    holder = mass * (gain * (set_speed - vx) - vy * r) - force_x if hold > 0.0 else 0.0
+    ax = (force_x + holder) / mass
     ay = force_y / mass
-    dstate = np.empty(N_STATES)
     dstate[0] = vx * math.cos(psi) - vy * math.sin(psi)
     dstate[1] = vx * math.sin(psi) + vy * math.cos(psi)
     dstate[2] = r
@@ -91,19 +115,23 @@ def derivatives(state, delta, ax_prev, p, axles, mf_left, mf_right, out):
 
 @njit(**JIT)
 def integrate(
-    state0, steer, dt, p, axles, mf_left, mf_right, spin_limit, states, accelerations, axle_channels, ax0=0.0
-):
-    """Fixed-step RK4 from ``state0``; ``steer`` holds the steer input at ``t_k`` and ``t_k + dt/2`` (2n+1
-    samples). Fills ``states`` (n+1 x 6), ``accelerations`` (n+1 x 2) and ``axle_channels`` (n+1 x 4 x axles)
-    and returns ``(steps done, event code, event step, lift-off step)``; a terminal event stops the loop.
-    ``ax0`` [m/s^2] is the longitudinal acceleration before the first step (for a run continued in chunks)."""
+    state0, steer, drive, brake, dt, p, axles, mf_left, mf_right, spin_limit, states, accelerations, axle_channels,
+    ax0=0.0,
+):  # fmt: skip
+    """Fixed-step RK4 from ``state0``; ``steer`` (2n+1) and the axle torques ``drive``, ``brake`` (2n+1 x axles)
+    hold the inputs at ``t_k`` and ``t_k + dt/2``. Fills ``states`` (n+1 x states), ``accelerations``
+    (n+1 x 2) and ``axle_channels`` (n+1 x 7 x axles) and returns ``(steps done, event code, event step,
+    lift-off step)``; a terminal event stops the loop. ``ax0`` [m/s^2] is the longitudinal acceleration before
+    the first step (for a run continued in chunks)."""
     n = (steer.shape[0] - 1) // 2
     state = state0.copy()
     ax_prev = ax0
-    scratch = np.empty((4, axles.shape[0]))
+    scratch = np.empty((7, axles.shape[0]))
     lift_off = -1
     for k in range(n + 1):
-        k1, ax, ay = derivatives(state, steer[2 * k], ax_prev, p, axles, mf_left, mf_right, axle_channels[k])
+        j = 2 * k
+        k1, ax, ay = derivatives(state, steer[j], drive[j], brake[j], ax_prev, p, axles, mf_left, mf_right,
+                                 axle_channels[k])  # fmt: skip
         states[k] = state
         accelerations[k, 0], accelerations[k, 1] = ax, ay
         if not np.all(np.isfinite(state)) or not np.isfinite(ax) or not np.isfinite(ay):
@@ -114,21 +142,27 @@ def integrate(
             return k + 1, SPIN_OUT, k, lift_off
         if k == n:
             break
-        k2 = derivatives(state + 0.5 * dt * k1, steer[2 * k + 1], ax_prev, p, axles, mf_left, mf_right, scratch)[0]
-        k3 = derivatives(state + 0.5 * dt * k2, steer[2 * k + 1], ax_prev, p, axles, mf_left, mf_right, scratch)[0]
-        k4 = derivatives(state + dt * k3, steer[2 * k + 2], ax_prev, p, axles, mf_left, mf_right, scratch)[0]
+        h = j + 1
+        k2 = derivatives(state + 0.5 * dt * k1, steer[h], drive[h], brake[h], ax_prev, p, axles, mf_left, mf_right,
+                         scratch)[0]  # fmt: skip
+        k3 = derivatives(state + 0.5 * dt * k2, steer[h], drive[h], brake[h], ax_prev, p, axles, mf_left, mf_right,
+                         scratch)[0]  # fmt: skip
+        k4 = derivatives(state + dt * k3, steer[j + 2], drive[j + 2], brake[j + 2], ax_prev, p, axles, mf_left,
+                         mf_right, scratch)[0]  # fmt: skip
         state = state + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         ax_prev = ax
     return n + 1, 0, -1, lift_off
 
 
 @njit(parallel=True, **JIT)
-def integrate_batch(state0, steer, dt, p, axles, left, right, spin_limit, states, accelerations, axle_channels, report):
+def integrate_batch(
+    state0, steer, drive, brake, dt, p, axles, left, right, spin_limit, states, accelerations, axle_channels, report
+):
     """:func:`integrate` for many variants (first axis of every array) over all cores; ``report`` (variants x 4)
     receives ``(steps done, event code, event step, lift-off step)`` of each."""
     for v in prange(state0.shape[0]):
         done, code, at, lift = integrate(
-            state0[v], steer[v], dt, p[v], axles[v], left[v], right[v], spin_limit, states[v], accelerations[v],
-            axle_channels[v],
+            state0[v], steer[v], drive[v], brake[v], dt, p[v], axles[v], left[v], right[v], spin_limit, states[v],
+            accelerations[v], axle_channels[v],
         )  # fmt: skip
         report[v, 0], report[v, 1], report[v, 2], report[v, 3] = done, code, at, lift

@@ -20,6 +20,8 @@ FIELD_UNITS = {
     "x_trailing": "m",
     "cornering_stiffness": "N/rad",
     "aligning_stiffness": "N m/rad",
+    "wheel_radius": "m",
+    "wheel_inertia": "kg m^2",
     "steer": "rad per unit steer input",
     "track": "m",
     "cg_height": "m",

@@ -34,6 +34,11 @@ class Axle(Schema):
         1 for single tires, 2 for duals.
     static_load : float, optional
         Static vertical load of the whole axle [N]; by default from the masses (lever rule).
+    wheel_radius : float, optional
+        Rolling radius [m] for wheel spin; default the Magic Formula tire's effective rolling radius.
+    wheel_inertia : float, optional
+        Spin inertia of one wheel (tire, rim, hub, brake) [kg m^2] for wheel spin; default the Magic Formula
+        tire's IYY (the tire alone).
     name : str, optional
         Label used in reports.
     track : float, optional
@@ -47,6 +52,8 @@ class Axle(Schema):
     tire: TireSpec | None = None
     tires_per_side: Literal[1, 2] = 1
     static_load: Positive | None = None
+    wheel_radius: Annotated[float, Field(gt=0.0, le=2.0)] | None = None
+    wheel_inertia: Positive | None = None
     name: str | None = None
     track: Annotated[float, Field(gt=0.0, le=5.0)] | None = None
 

@@ -14,6 +14,7 @@ from vdyn.params.schema import Vehicle
 from vdyn.params.static import axle_groups, static_loads
 from vdyn.sim.result import Event, Result
 from vdyn.tires.compiled import VECTOR_LENGTH, compiled_tire
+from vdyn.tires.vehicle import build_tire
 
 MODELS = ("single_track",)
 CHANNEL_UNITS = {"x": "m", "y": "m", "yaw": "rad", "vx": "m/s", "vy": "m/s", "yaw_rate": "rad/s",
@@ -21,6 +22,8 @@ CHANNEL_UNITS = {"x": "m", "y": "m", "yaw": "rad", "vx": "m/s", "vy": "m/s", "ya
                  "steer": "rad"}  # fmt: skip
 #: Gain of the built-in speed holder [1/s].
 SPEED_GAIN = 5.0
+#: Damping ratio of the low-speed tread damping of the wheel-spin model [-].
+TREAD_DAMPING_RATIO = 0.5
 #: Side slip beyond which a run stops with a spin-out event [rad].
 SPIN_OUT_SIDESLIP = math.radians(45.0)
 
@@ -41,13 +44,31 @@ def _steer_samples(steer, dt, steps):
         try:
             sample_times, sample_values = (np.asarray(part, dtype=float) for part in steer)
         except (TypeError, ValueError):
-            raise SimulationError("steer: give a callable of time [s] or a (times, values) pair [s, rad]") from None
+            raise SimulationError("inputs: give a callable of time [s] or a (times, values) pair") from None
         if sample_times.ndim != 1 or sample_times.shape != sample_values.shape or np.any(np.diff(sample_times) <= 0):
-            raise SimulationError("steer: times must be increasing and match the values in length")
+            raise SimulationError("inputs: times must be increasing and match the values in length")
         values = np.interp(times, sample_times, sample_values)
     if not np.all(np.isfinite(values)):
-        raise SimulationError("steer: the input has non-finite values")
+        raise SimulationError("inputs: an input has non-finite values")
     return values
+
+
+def _torque_samples(torques, count, dt, steps, name):
+    """Axle torques [N m] at ``t_k`` and ``t_k + dt/2`` (2n+1 x axles) from one input per axle (None, a number,
+    a callable of time or a ``(times, values)`` pair)."""
+    samples = np.zeros((2 * steps + 1, count))
+    if torques is None:
+        return samples
+    if len(torques) != count:
+        raise SimulationError(f"{name}: give one input per axle ({count}), found {len(torques)}")
+    for i, torque in enumerate(torques):
+        if torque is None:
+            continue
+        samples[:, i] = _steer_samples(lambda t, value=torque: np.full_like(t, float(value)), dt, steps) if isinstance(
+            torque, (int, float)) else _steer_samples(torque, dt, steps)  # fmt: skip
+    if name == "brake_torque" and np.any(samples < 0):
+        raise SimulationError("brake_torque: brake torques are magnitudes, >= 0 N m")
+    return samples
 
 
 def _transfer_coefficients(unit):
@@ -64,8 +85,33 @@ def _transfer_coefficients(unit):
     return coefficients, True
 
 
-def _axle_table(vehicle: Vehicle):
-    """Arrays of the single-track kernel: axle rows and the left/right MF parameter vectors."""
+def _spin_columns(axle, index, tire, load):
+    """Wheel radius [m], axle spin inertia [kg m^2], relaxation length [m] and slip stiffness [N] per tire."""
+    where = f"units[0].axles[{index}]"
+    if tire is None:
+        raise ModelError(f"{where}: wheel spin needs a tire (not only a cornering_stiffness)")
+    per_tire = load / axle.tire_count
+    if hasattr(tire, "vector"):  # Magic Formula: radius, relaxation length and inertia from the file
+        out = tire.evaluate(per_tire, 0.0, 0.0)
+        radius = axle.wheel_radius or float(out.effective_radius)
+        inertia = axle.wheel_inertia or tire.parameters["IYY"]
+        sigma, stiffness = float(out.relaxation_length_x), float(out.slip_stiffness)
+    else:
+        needed = {
+            "wheel_radius": axle.wheel_radius,
+            "wheel_inertia": axle.wheel_inertia,
+            "tire.relaxation_length_x": tire.spec.relaxation_length_x,
+        }
+        missing = [name for name, value in needed.items() if value is None]
+        if missing:
+            raise ModelError(f"{where}: wheel spin with a {tire.name} tire needs {', '.join(missing)}")
+        radius, inertia, sigma = axle.wheel_radius, axle.wheel_inertia, tire.spec.relaxation_length_x
+        stiffness = float(tire.evaluate(per_tire, 0.0, 0.0).slip_stiffness)
+    return radius, inertia * axle.tire_count, sigma, stiffness * axle.tire_count
+
+
+def _axle_table(vehicle: Vehicle, wheel_spin=False):
+    """Arrays of the single-track kernel: axle rows and the left/right tire parameter vectors."""
     unit = vehicle.units[0]
     loads = static_loads(vehicle)
     transfer, determinate = _transfer_coefficients(unit)
@@ -80,10 +126,17 @@ def _axle_table(vehicle: Vehicle):
         else:
             kind, stiffness = single_track.AXLE_STIFFNESS, axle.cornering_stiffness
             left_vector = right_vector = np.zeros(VECTOR_LENGTH)
-        vectors = (left_vector, right_vector)
-        rows.append([axle.x, axle.steer, axle.tire_count, load, transfer[i], kind, stiffness])
-        left.append(vectors[0])
-        right.append(vectors[1])
+        radius, spin_inertia, sigma, damping = 1.0, 1.0, 1.0, 0.0
+        if wheel_spin:
+            radius, spin_inertia, sigma, slip_stiffness = _spin_columns(
+                axle, i, build_tire(axle.tire) if axle.tire is not None else None, load
+            )
+            # half-critical damping of the tread spring (slip_stiffness / sigma) on the wheel's spin inertia
+            damping = TREAD_DAMPING_RATIO * 2.0 * math.sqrt(slip_stiffness / sigma * spin_inertia / radius**2)
+        rows.append([axle.x, axle.steer, axle.tire_count, load, transfer[i], kind, stiffness, radius, spin_inertia,
+                     sigma, damping, 1.0])  # fmt: skip
+        left.append(left_vector)
+        right.append(right_vector)
     return np.array(rows), np.array(left), np.array(right), determinate
 
 
@@ -102,31 +155,40 @@ def _steer_at(steer):
     return lambda t: float(np.interp(t, sample_times, sample_values))
 
 
-def _reference_integration(state0, steer, steer_values, dt, steps, params, axles, left, right):
-    """The same equations by scipy's adaptive DOP853 at tight tolerances, sampled at the fixed-step times."""
+def _reference_integration(setup, steer):
+    """The same equations by scipy's adaptive DOP853 at tight tolerances, sampled at the fixed-step times (axle
+    torques interpolated linearly between their half-step samples)."""
     from scipy.integrate import solve_ivp
 
-    times = np.arange(steps + 1) * dt
+    times = np.arange(setup.steps + 1) * setup.dt
+    half = np.arange(2 * setup.steps + 1) * (setup.dt / 2.0)
     steer_at = _steer_at(steer)
-    scratch = np.empty((4, len(axles)))
+    n = len(setup.axles)
+    scratch = np.empty((single_track.N_AXLE_CHANNELS, n))
     last_ax = [0.0]  # coasting: a_x of the latest evaluation
+
+    def torques(t):
+        drive = np.array([np.interp(t, half, setup.drive[:, i]) for i in range(n)])
+        brake = np.array([np.interp(t, half, setup.brake[:, i]) for i in range(n)])
+        return drive, brake
 
     def rhs(t, state):
         rate, last_ax[0], _ = single_track.derivatives(
-            state, steer_at(t), last_ax[0], params, axles, left, right, scratch
+            state, steer_at(t), *torques(t), last_ax[0], setup.params, setup.axles, setup.left, setup.right, scratch
         )
         return rate
 
-    solution = solve_ivp(rhs, (0.0, times[-1]), state0, method="DOP853", t_eval=times, **REFERENCE_TOLERANCES)
+    solution = solve_ivp(rhs, (0.0, times[-1]), setup.state0, method="DOP853", t_eval=times, **REFERENCE_TOLERANCES)
     states = solution.y.T
     done = states.shape[0]
     accelerations = np.zeros((done, 2))
-    channels = np.zeros((done, 4, len(axles)))
+    channels = np.zeros((done, single_track.N_AXLE_CHANNELS, n))
     for k in range(done):
         _, accelerations[k, 0], accelerations[k, 1] = single_track.derivatives(
-            states[k], steer_values[2 * k], 0.0, params, axles, left, right, channels[k]
-        )
-    return states, accelerations, channels, done
+            states[k], setup.steer[2 * k], setup.drive[2 * k], setup.brake[2 * k], 0.0, setup.params, setup.axles,
+            setup.left, setup.right, channels[k],
+        )  # fmt: skip
+    return states, accelerations, channels, (done, 0, -1, -1)
 
 
 def simulate(
@@ -140,6 +202,9 @@ def simulate(
     method="rk4",
     controller=None,
     control_rate=100.0,
+    wheel_spin=False,
+    drive_torque=None,
+    brake_torque=None,
 ):
     """Simulate a vehicle under a steer input.
 
@@ -169,35 +234,48 @@ def simulate(
         added to ``steer`` and held until the next call. Plain Python (drivers, ESC, 4WS prototypes).
     control_rate : float
         Calls per second of ``controller`` [Hz]; the control period is rounded to whole steps.
+    wheel_spin : bool
+        Add a wheel speed and a longitudinal tread deflection per axle (transient longitudinal slip); every axle
+        needs a tire. Combine with ``hold_speed=False`` to brake or drive by torque.
+    drive_torque, brake_torque : sequence, optional
+        With ``wheel_spin``, one input per axle [N m, whole axle]: None, a number, a callable of time or a
+        ``(times, values)`` pair; brake torques are magnitudes opposing the wheel's spin.
 
     Returns
     -------
     Result
         Channels ``x, y, yaw, vx, vy, yaw_rate, lateral_acceleration, longitudinal_acceleration, sideslip,
         steer`` and per axle ``fz_<i>, fy_<i>, mz_<i>, slip_angle_<i>`` (i from 1, front to rear as in the file),
-        SI units; events ``divergence``, ``spin_out`` (terminal) and ``wheel_lift_off``.
+        with wheel spin also ``fx_<i>, slip_ratio_<i>, wheel_speed_<i>``; SI units; events ``divergence``,
+        ``spin_out`` (terminal) and ``wheel_lift_off``.
     """
-    setup = _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method)
-    states = np.zeros((setup.steps + 1, single_track.N_STATES))
+    setup = _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel_spin, drive_torque,
+                   brake_torque)  # fmt: skip
+    states = np.zeros((setup.steps + 1, len(setup.state0)))
     accelerations = np.zeros((setup.steps + 1, 2))
-    axle_channels = np.zeros((setup.steps + 1, 4, len(setup.axles)))
+    axle_channels = np.zeros((setup.steps + 1, single_track.N_AXLE_CHANNELS, len(setup.axles)))
     if controller is not None:
         if method != "rk4":
             raise SimulationError("a controller runs with method='rk4'")
         report = _closed_loop(setup, controller, control_rate, states, accelerations, axle_channels)
     elif method == "reference":
-        states, accelerations, axle_channels, done = _reference_integration(
-            setup.state0, steer, setup.steer, dt, setup.steps, setup.params, setup.axles, setup.left, setup.right
-        )
-        report = (done, 0, -1, -1)
+        states, accelerations, axle_channels, report = _reference_integration(setup, steer)
     else:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            report = single_track.integrate(
-                setup.state0, setup.steer, dt, setup.params, setup.axles, setup.left, setup.right, SPIN_OUT_SIDESLIP,
-                states, accelerations, axle_channels,
-            )  # fmt: skip
+        report = _run(setup, setup.state0, 0, setup.steps, 0.0, states, accelerations, axle_channels)
     return _result(setup, report, states, accelerations, axle_channels)
+
+
+def _run(setup, state, start, stop, ax, states, accelerations, axle_channels):
+    """The compiled loop over steps ``start`` to ``stop`` (writing into the arrays from row ``start``)."""
+    inputs = slice(2 * start, 2 * stop + 1)
+    rows = slice(start, stop + 1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return single_track.integrate(
+            state, setup.steer[inputs], setup.drive[inputs], setup.brake[inputs], setup.dt, setup.params,
+            setup.axles, setup.left, setup.right, SPIN_OUT_SIDESLIP, states[rows], accelerations[rows],
+            axle_channels[rows], ax,
+        )  # fmt: skip
 
 
 SIGNALS = ("x", "y", "yaw", "vx", "vy", "yaw_rate")
@@ -211,7 +289,7 @@ def _closed_loop(setup, controller, control_rate, states, accelerations, axle_ch
     open_loop = setup.steer.copy()
     state, ax, start, lift_off = setup.state0.copy(), 0.0, 0, -1
     while True:
-        signals = {"time": start * setup.dt, **dict(zip(SIGNALS, state.tolist(), strict=True))}
+        signals = {"time": start * setup.dt, **dict(zip(SIGNALS, state[:6].tolist(), strict=True))}
         if start > 0:
             signals |= {"lateral_acceleration": float(accelerations[start, 1])}
         try:
@@ -220,13 +298,7 @@ def _closed_loop(setup, controller, control_rate, states, accelerations, axle_ch
             raise SimulationError(f"controller failed at t = {signals['time']:.3f} s: {exc}") from exc
         stop = min(start + period, setup.steps)
         setup.steer[2 * start : 2 * stop + 1] = open_loop[2 * start : 2 * stop + 1] + command
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            done, code, at, lift = single_track.integrate(
-                state, setup.steer[2 * start : 2 * stop + 1], setup.dt, setup.params, setup.axles, setup.left,
-                setup.right, SPIN_OUT_SIDESLIP, states[start : stop + 1], accelerations[start : stop + 1],
-                axle_channels[start : stop + 1], ax,
-            )  # fmt: skip
+        done, code, at, lift = _run(setup, state, start, stop, ax, states, accelerations, axle_channels)
         if lift >= 0 and lift_off < 0:
             lift_off = start + lift
         if code or stop == setup.steps:
@@ -242,15 +314,19 @@ class _Setup:
     steps: int
     dt: float
     steer: np.ndarray
+    drive: np.ndarray
+    brake: np.ndarray
     state0: np.ndarray
     params: np.ndarray
     axles: np.ndarray
     left: np.ndarray
     right: np.ndarray
+    wheel_spin: bool
     metadata: dict
 
 
-def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method) -> _Setup:
+def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel_spin=False, drive_torque=None,
+           brake_torque=None) -> _Setup:  # fmt: skip
     if not isinstance(vehicle, Vehicle):
         vehicle = load_vehicle(vehicle)
     if model not in MODELS:
@@ -261,9 +337,19 @@ def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method) -> _S
         raise SimulationError(f"method {method!r}: use one of {', '.join(METHODS)}")
     if not speed > 0 or not duration > 0 or not dt > 0:
         raise SimulationError(f"speed = {speed}, duration = {duration}, dt = {dt}: all must be > 0")
+    if not wheel_spin and (drive_torque is not None or brake_torque is not None):
+        raise SimulationError("drive_torque and brake_torque act through wheel spin: set wheel_spin=True")
     steps = int(round(duration / dt))
-    axles, left, right, determinate = _axle_table(vehicle)
+    axles, left, right, determinate = _axle_table(vehicle, wheel_spin)
+    count = len(axles)
+    drive = _torque_samples(drive_torque, count, dt, steps, "drive_torque")
+    brake = _torque_samples(brake_torque, count, dt, steps, "brake_torque")
+    # brake torque is smoothed over |omega| < 2 T dt / I so the locked wheel stays stable at this step
+    axles[:, 11] = np.maximum(2.0 * brake.max(axis=0, initial=0.0) * dt / axles[:, 8], 1e-3)
     unit = vehicle.units[0]
+    state0 = [0.0, 0.0, 0.0, speed, 0.0, 0.0]
+    if wheel_spin:
+        state0 += list(speed / axles[:, 7]) + [0.0] * count
     metadata = {
         "vehicle": vehicle.name,
         "model": model,
@@ -273,21 +359,31 @@ def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method) -> _S
         "dt": dt,
         "method": method,
         "hold_speed": hold_speed,
+        "wheel_spin": wheel_spin,
         "load_transfer": bool(determinate and unit.cg_height),
         "vdyn_version": __version__,
     }
+    params = [unit.mass, unit.yaw_inertia, unit.cg_height or 0.0, float(hold_speed), speed, SPEED_GAIN,
+              float(wheel_spin)]  # fmt: skip
     return _Setup(
         vehicle=vehicle,
         steps=steps,
         dt=dt,
         steer=_steer_samples(steer, dt, steps),
-        state0=np.array([0.0, 0.0, 0.0, speed, 0.0, 0.0]),
-        params=np.array([unit.mass, unit.yaw_inertia, unit.cg_height or 0.0, float(hold_speed), speed, SPEED_GAIN]),
+        drive=drive,
+        brake=brake,
+        state0=np.array(state0),
+        params=np.array(params),
         axles=axles,
         left=left,
         right=right,
+        wheel_spin=wheel_spin,
         metadata=metadata,
     )
+
+
+AXLE_OUTPUTS = (("fz", "N"), ("fy", "N"), ("mz", "N m"), ("slip_angle", "rad"))
+SPIN_OUTPUTS = (("fx", "N"), ("slip_ratio", "-"), ("wheel_speed", "rad/s"))
 
 
 def _result(setup: _Setup, report, states, accelerations, axle_channels) -> Result:
@@ -308,9 +404,9 @@ def _result(setup: _Setup, report, states, accelerations, axle_channels) -> Resu
         "steer": setup.steer[: 2 * done : 2],
     }
     units = dict(CHANNEL_UNITS)
-    n_axles = len(setup.vehicle.units[0].axles)
-    for i in range(n_axles):
-        for row, (name, unit_name) in enumerate((("fz", "N"), ("fy", "N"), ("mz", "N m"), ("slip_angle", "rad"))):
+    outputs = AXLE_OUTPUTS + (SPIN_OUTPUTS if setup.wheel_spin else ())
+    for i in range(len(setup.vehicle.units[0].axles)):
+        for row, (name, unit_name) in enumerate(outputs):
             channels[f"{name}_{i + 1}"] = axle_channels[:done, row, i]
             units[f"{name}_{i + 1}"] = unit_name
     events = []
@@ -337,14 +433,14 @@ def simulate_batch(vehicles, speed=20.0, steer=None, duration=5.0, dt=1e-3, hold
     steer : input or sequence of inputs, optional
         One steer input for all (a callable or a ``(times, values)`` pair) or a list with one per variant.
     duration, dt, hold_speed, model
-        As for :func:`simulate` (common to all variants).
+        As for :func:`simulate` (common to all variants; no wheel spin in batches yet).
 
     Returns
     -------
     list of Result
         In the order of ``vehicles``. A variant that cannot be set up gets an empty result with a terminal
         ``setup_error`` event naming the problem; the others run. Memory: about
-        ``variants x duration/dt x (8 + 4 x axles) x 8`` bytes.
+        ``variants x duration/dt x (8 + 7 x axles) x 8`` bytes.
     """
     count = len(vehicles)
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), (count,))
@@ -364,9 +460,9 @@ def simulate_batch(vehicles, speed=20.0, steer=None, duration=5.0, dt=1e-3, hold
         steps = ready[0].steps
         width = max(len(setup.axles) for setup in ready)
         n = len(ready)
-        axles = np.zeros((n, width, 7))
-        axles[:, :, 2] = 2.0  # null axles: no stiffness, two tires, a nominal load (no lift-off, no division by zero)
-        axles[:, :, 3] = 1.0
+        axles = np.zeros((n, width, single_track.N_AXLE_COLUMNS))
+        # null axles: no stiffness, two tires, a nominal load (no lift-off), unit radius, inertia and lengths
+        axles[:, :, [2, 3, 7, 8, 9, 11]] = [2.0, 1.0, 1.0, 1.0, 1.0, 1.0]
         axles[:, :, 5] = single_track.AXLE_STIFFNESS
         left = np.zeros((n, width, VECTOR_LENGTH))
         right = np.zeros((n, width, VECTOR_LENGTH))
@@ -375,14 +471,15 @@ def simulate_batch(vehicles, speed=20.0, steer=None, duration=5.0, dt=1e-3, hold
             axles[v, :a], left[v, :a], right[v, :a] = setup.axles, setup.left, setup.right
         states = np.zeros((n, steps + 1, single_track.N_STATES))
         accelerations = np.zeros((n, steps + 1, 2))
-        channels = np.zeros((n, steps + 1, 4, width))
+        channels = np.zeros((n, steps + 1, single_track.N_AXLE_CHANNELS, width))
+        torques = np.zeros((n, 2 * steps + 1, width))
         report = np.zeros((n, 4), dtype=np.int64)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             single_track.integrate_batch(
-                np.array([setup.state0 for setup in ready]), np.array([setup.steer for setup in ready]), dt,
-                np.array([setup.params for setup in ready]), axles, left, right, SPIN_OUT_SIDESLIP, states,
-                accelerations, channels, report,
+                np.array([setup.state0 for setup in ready]), np.array([setup.steer for setup in ready]), torques,
+                torques, dt, np.array([setup.params for setup in ready]), axles, left, right, SPIN_OUT_SIDESLIP,
+                states, accelerations, channels, report,
             )  # fmt: skip
         results = [_result(setup, report[v], states[v], accelerations[v], channels[v]) for v, setup in enumerate(ready)]
     output, ready_results = [], iter(results)
@@ -395,7 +492,7 @@ def simulate_batch(vehicles, speed=20.0, steer=None, duration=5.0, dt=1e-3, hold
                     {},
                     {"vehicle": str(vehicles[index])},
                     [Event("setup_error", 0.0, True, failures[index])],
-                )
+                )  # fmt: skip
             )
         else:
             output.append(next(ready_results))
