@@ -19,7 +19,8 @@ known exactly; coasting uses the previous step's).
 With ``hold_speed`` an ideal speed controller applies ``F_drive`` at the CG so that
 ``dv_x/dt = k (v_set - v_x)``; without it the vehicle coasts. Optional wheel spin (see :func:`derivatives`) adds
 a wheel speed and a longitudinal tread deflection per axle, driven by drive and brake torques; the tire then
-works in combined slip. Not yet modelled: lateral tire relaxation, aerodynamics.
+works in combined slip. Optional tire relaxation adds a lateral tread deflection per axle (first-order lag of
+the slip angle with the relaxation length). Not yet modelled: aerodynamics.
 Integration: classical Runge-Kutta (4th order) at a fixed step, compiled.
 """
 
@@ -35,7 +36,7 @@ JIT = {"cache": True, "error_model": "numpy"}
 AXLE_STIFFNESS = -1
 N_STATES = 6  # without wheel spin; with it 6 + 2 x axles
 N_AXLE_CHANNELS = 7
-N_AXLE_COLUMNS = 12
+N_AXLE_COLUMNS = 13
 #: Terminal event codes of the kernel (lift-off is reported separately, it does not stop a run).
 DIVERGENCE, SPIN_OUT = 1, 2
 
@@ -59,17 +60,20 @@ def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right
     longitudinal force, longitudinal slip and wheel speed into ``out`` (7 x axles) and returns
     ``(dstate, a_x, a_y)`` [state units / s, m/s^2, m/s^2].
 
-    ``p`` = (mass, yaw inertia, CG height, hold flag, set speed, speed gain, wheel-spin flag); ``axles`` rows =
-    (x, steer gain, tire count, static load, load-transfer coefficient, tire kind, cornering stiffness, wheel
-    radius, axle spin inertia, longitudinal relaxation length, low-speed tread damping, brake smoothing speed);
+    ``p`` = (mass, yaw inertia, CG height, hold flag, set speed, speed gain, wheel-spin flag, relaxation flag);
+    ``axles`` rows = (x, steer gain, tire count, static load, load-transfer coefficient, tire kind, cornering
+    stiffness, wheel radius, axle spin inertia, longitudinal relaxation length, low-speed tread damping, brake
+    smoothing speed, lateral relaxation length);
     ``drive`` and ``brake`` are the axle torques [N m] (brake >= 0, opposing the spin). With wheel spin the
     state continues with the wheel speed of each axle [rad/s] and then its tread deflection ``u`` [m]:
     ``du/dt = (omega R - v) - |v| u / sigma`` and the tire sees ``kappa' = u / sigma`` (transient slip,
-    Pacejka 2012 sec. 7.2), finite at standstill.
+    Pacejka 2012 sec. 7.2), finite at standstill. With tire relaxation the state ends with the lateral tread
+    deflection ``y`` [m] of each axle: ``dy/dt = v_lat - |v| y / sigma_y`` and ``tan(alpha') = y / sigma_y``.
     """
-    mass, inertia, height, hold, set_speed, gain, spin = p[0], p[1], p[2], p[3], p[4], p[5], p[6]
+    mass, inertia, height, hold, set_speed, gain, spin, relax = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
     psi, vx, vy, r = state[2], state[3], state[4], state[5]
     n = axles.shape[0]
+    lateral_offset = 6 + 2 * n if spin > 0.0 else 6
     dstate = np.empty(state.shape[0])
     if hold > 0.0:  # the speed holder fixes a_x before any tire force is known: exact load transfer
         ax_prev = gain * (set_speed - vx) - vy * r
@@ -80,7 +84,13 @@ def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right
         c, s = math.cos(delta_i), math.sin(delta_i)
         v_long = vx * c + lateral * s
         v_lat = -vx * s + lateral * c
-        alpha = math.atan2(v_lat, abs(v_long))
+        if relax > 0.0:
+            sigma_y = axles[i, 12]
+            deflection_y = state[lateral_offset + i]
+            dstate[lateral_offset + i] = v_lat - abs(v_long) * deflection_y / sigma_y
+            alpha = math.atan(deflection_y / sigma_y)
+        else:
+            alpha = math.atan2(v_lat, abs(v_long))
         fz = max(axles[i, 3] + axles[i, 4] * mass * ax_prev * height, 0.0)
         kappa = omega = 0.0
         if spin > 0.0:

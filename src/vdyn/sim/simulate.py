@@ -110,7 +110,19 @@ def _spin_columns(axle, index, tire, load):
     return radius, inertia * axle.tire_count, sigma, stiffness * axle.tire_count
 
 
-def _axle_table(vehicle: Vehicle, wheel_spin=False):
+def _lateral_relaxation(axle, index, tire, load):
+    """Lateral relaxation length [m] of an axle's tire at its static load."""
+    where = f"units[0].axles[{index}]"
+    if tire is None:
+        raise ModelError(f"{where}: tire relaxation needs a tire (not only a cornering_stiffness)")
+    if hasattr(tire, "vector"):
+        return float(tire.evaluate(load / axle.tire_count, 0.0, 0.0).relaxation_length_y)
+    if tire.spec.relaxation_length_y is None:
+        raise ModelError(f"{where}: tire relaxation with a {tire.name} tire needs tire.relaxation_length_y")
+    return tire.spec.relaxation_length_y
+
+
+def _axle_table(vehicle: Vehicle, wheel_spin=False, relaxation=False):
     """Arrays of the single-track kernel: axle rows and the left/right tire parameter vectors."""
     unit = vehicle.units[0]
     loads = static_loads(vehicle)
@@ -126,7 +138,9 @@ def _axle_table(vehicle: Vehicle, wheel_spin=False):
         else:
             kind, stiffness = single_track.AXLE_STIFFNESS, axle.cornering_stiffness
             left_vector = right_vector = np.zeros(VECTOR_LENGTH)
-        radius, spin_inertia, sigma, damping = 1.0, 1.0, 1.0, 0.0
+        radius, spin_inertia, sigma, damping, sigma_y = 1.0, 1.0, 1.0, 0.0, 1.0
+        if relaxation:
+            sigma_y = _lateral_relaxation(axle, i, build_tire(axle.tire) if axle.tire is not None else None, load)
         if wheel_spin:
             radius, spin_inertia, sigma, slip_stiffness = _spin_columns(
                 axle, i, build_tire(axle.tire) if axle.tire is not None else None, load
@@ -134,7 +148,7 @@ def _axle_table(vehicle: Vehicle, wheel_spin=False):
             # half-critical damping of the tread spring (slip_stiffness / sigma) on the wheel's spin inertia
             damping = TREAD_DAMPING_RATIO * 2.0 * math.sqrt(slip_stiffness / sigma * spin_inertia / radius**2)
         rows.append([axle.x, axle.steer, axle.tire_count, load, transfer[i], kind, stiffness, radius, spin_inertia,
-                     sigma, damping, 1.0])  # fmt: skip
+                     sigma, damping, 1.0, sigma_y])  # fmt: skip
         left.append(left_vector)
         right.append(right_vector)
     return np.array(rows), np.array(left), np.array(right), determinate
@@ -205,6 +219,7 @@ def simulate(
     wheel_spin=False,
     drive_torque=None,
     brake_torque=None,
+    tire_relaxation=False,
 ):
     """Simulate a vehicle under a steer input.
 
@@ -240,6 +255,9 @@ def simulate(
     drive_torque, brake_torque : sequence, optional
         With ``wheel_spin``, one input per axle [N m, whole axle]: None, a number, a callable of time or a
         ``(times, values)`` pair; brake torques are magnitudes opposing the wheel's spin.
+    tire_relaxation : bool
+        Lag the slip angles with each tire's lateral relaxation length (transient lateral slip); every axle needs
+        a tire (Magic Formula files carry the length; analytical tires give ``relaxation_length_y``).
 
     Returns
     -------
@@ -250,7 +268,7 @@ def simulate(
         ``spin_out`` (terminal) and ``wheel_lift_off``.
     """
     setup = _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel_spin, drive_torque,
-                   brake_torque)  # fmt: skip
+                   brake_torque, tire_relaxation)  # fmt: skip
     states = np.zeros((setup.steps + 1, len(setup.state0)))
     accelerations = np.zeros((setup.steps + 1, 2))
     axle_channels = np.zeros((setup.steps + 1, single_track.N_AXLE_CHANNELS, len(setup.axles)))
@@ -326,7 +344,7 @@ class _Setup:
 
 
 def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel_spin=False, drive_torque=None,
-           brake_torque=None) -> _Setup:  # fmt: skip
+           brake_torque=None, tire_relaxation=False) -> _Setup:  # fmt: skip
     if not isinstance(vehicle, Vehicle):
         vehicle = load_vehicle(vehicle)
     if model not in MODELS:
@@ -340,7 +358,7 @@ def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel
     if not wheel_spin and (drive_torque is not None or brake_torque is not None):
         raise SimulationError("drive_torque and brake_torque act through wheel spin: set wheel_spin=True")
     steps = int(round(duration / dt))
-    axles, left, right, determinate = _axle_table(vehicle, wheel_spin)
+    axles, left, right, determinate = _axle_table(vehicle, wheel_spin, tire_relaxation)
     count = len(axles)
     drive = _torque_samples(drive_torque, count, dt, steps, "drive_torque")
     brake = _torque_samples(brake_torque, count, dt, steps, "brake_torque")
@@ -350,6 +368,8 @@ def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel
     state0 = [0.0, 0.0, 0.0, speed, 0.0, 0.0]
     if wheel_spin:
         state0 += list(speed / axles[:, 7]) + [0.0] * count
+    if tire_relaxation:
+        state0 += [0.0] * count
     metadata = {
         "vehicle": vehicle.name,
         "model": model,
@@ -360,11 +380,12 @@ def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel
         "method": method,
         "hold_speed": hold_speed,
         "wheel_spin": wheel_spin,
+        "tire_relaxation": tire_relaxation,
         "load_transfer": bool(determinate and unit.cg_height),
         "vdyn_version": __version__,
     }
     params = [unit.mass, unit.yaw_inertia, unit.cg_height or 0.0, float(hold_speed), speed, SPEED_GAIN,
-              float(wheel_spin)]  # fmt: skip
+              float(wheel_spin), float(tire_relaxation)]  # fmt: skip
     return _Setup(
         vehicle=vehicle,
         steps=steps,
@@ -462,7 +483,7 @@ def simulate_batch(vehicles, speed=20.0, steer=None, duration=5.0, dt=1e-3, hold
         n = len(ready)
         axles = np.zeros((n, width, single_track.N_AXLE_COLUMNS))
         # null axles: no stiffness, two tires, a nominal load (no lift-off), unit radius, inertia and lengths
-        axles[:, :, [2, 3, 7, 8, 9, 11]] = [2.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+        axles[:, :, [2, 3, 7, 8, 9, 11, 12]] = [2.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
         axles[:, :, 5] = single_track.AXLE_STIFFNESS
         left = np.zeros((n, width, VECTOR_LENGTH))
         right = np.zeros((n, width, VECTOR_LENGTH))
