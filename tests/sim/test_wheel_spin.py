@@ -127,3 +127,17 @@ def test_fiala_tires_brake_with_their_data():
 def test_torque_input_errors(kwargs, message):
     with pytest.raises(VdynError, match=message):
         vdyn.simulate("sedan_mf", duration=1.0, **kwargs)
+
+
+def test_free_rolling_decelerates_only_by_the_rolling_resistance():
+    vehicle = load_vehicle("sedan_mf")
+    result = vdyn.simulate(vehicle, speed=20.0, duration=6.0, hold_speed=False, wheel_spin=True)
+    loads = static_loads(vehicle).axles[0]
+    tire = build_tire(vehicle.units[0].axles[0].tire)
+    radii = effective_radii(vehicle)
+    moments = [2 * float(tire.evaluate(load / 2, 0.0, 0.0, vx=20.0).my) for load in loads]
+    inertia = 2 * tire.parameters["IYY"]
+    expected = sum(m / r for m, r in zip(moments, radii, strict=True)) / (MASS + sum(inertia / r**2 for r in radii))
+    assert expected < 0
+    assert result["longitudinal_acceleration"][1000] == pytest.approx(expected, rel=0.02)
+    assert np.all(np.diff(result["vx"]) <= 0)

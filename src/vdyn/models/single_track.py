@@ -43,15 +43,16 @@ DIVERGENCE, SPIN_OUT = 1, 2
 
 @njit(**JIT)
 def axle_force(kind, stiffness, count, left, right, fz, kappa, alpha, speed):
-    """Forces [N] and aligning moment [N m] of a whole axle (ISO-W) at axle load ``fz`` [N]: a linear axle
-    (``kind`` < 0, lateral only) or ``count`` tires of compiled kind ``kind``, half with the ``left`` parameters
-    and half with the ``right`` ones. Returns ``(fx, fy, mz)``."""
+    """Forces [N], aligning and rolling-resistance moments [N m] of a whole axle (ISO-W) at axle load ``fz`` [N]:
+    a linear axle (``kind`` < 0, lateral only) or ``count`` tires of compiled kind ``kind``, half with the
+    ``left`` parameters and half with the ``right`` ones. Returns ``(fx, fy, mz, my)``."""
     if kind < 0:
-        return 0.0, -stiffness * alpha, 0.0
+        return 0.0, -stiffness * alpha, 0.0, 0.0
     per_tire = fz / count
     a = tire_force(kind, left, per_tire, kappa, alpha, speed)
     b = tire_force(kind, right, per_tire, kappa, alpha, speed)
-    return 0.5 * count * (a[0] + b[0]), 0.5 * count * (a[1] + b[1]), 0.5 * count * (a[2] + b[2])
+    half = 0.5 * count
+    return half * (a[0] + b[0]), half * (a[1] + b[1]), half * (a[2] + b[2]), half * (a[3] + b[3])
 
 
 @njit(**JIT)
@@ -99,13 +100,13 @@ def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right
             kappa = deflection / sigma
             slip_speed = omega * radius - v_long
             dstate[6 + n + i] = slip_speed - abs(v_long) * deflection / sigma
-        fx, fy, mz = axle_force(
+        fx, fy, mz, my = axle_force(
             int(axles[i, 5]), axles[i, 6], axles[i, 2], mf_left[i], mf_right[i], fz, kappa, alpha, v_long
         )
         if spin > 0.0:  # tread damping that fades out by 1 m/s, and the wheel's spin equation
             fx += axles[i, 10] * slip_speed * max(0.0, 1.0 - abs(v_long))
             brake_torque = brake[i] * min(max(omega / axles[i, 11], -1.0), 1.0)
-            dstate[6 + i] = (drive[i] - brake_torque - radius * fx) / axles[i, 8]
+            dstate[6 + i] = (drive[i] - brake_torque - radius * fx + my) / axles[i, 8]
         force_x += fx * c - fy * s
         force_y += fx * s + fy * c
         moment += x * (fx * s + fy * c) + mz

@@ -1,8 +1,9 @@
 """Tires for compiled kernels: a kind code and a parameter vector per tire, and one compiled dispatcher.
 
 ``compiled_tire(tire_or_spec, side)`` packs a tire; ``tire_force(kind, p, fz, kappa, alpha, vx)`` returns
-``(fx, fy, mz)`` [N, N, N m] in ISO-W axes for one tire at load ``fz`` [N], slip ``kappa`` [-], slip angle
-``alpha`` [rad] and speed ``vx`` [m/s], with no Python objects involved.
+``(fx, fy, mz, my)`` [N, N, N m, N m] in ISO-W axes for one tire at load ``fz`` [N], slip ``kappa`` [-], slip
+angle ``alpha`` [rad] and speed ``vx`` [m/s], with no Python objects involved (``my``, the rolling resistance
+moment, is 0 for the analytical models).
 """
 
 import math
@@ -60,12 +61,14 @@ def compiled_tire(spec, side="LEFT"):
 
 @njit(cache=True, error_model="numpy")
 def tire_force(kind, p, fz, kappa, alpha, vx):
-    """Forces and aligning moment of one tire, ISO-W: ``(fx, fy, mz)`` [N, N, N m]."""
+    """Forces, aligning and rolling-resistance moment of one tire, ISO-W: ``(fx, fy, mz, my)``."""
     if kind == MAGIC_FORMULA:
         out = mf_point(p, fz, kappa, alpha, 0.0, vx, 0.0, 0.0, False)
-        return out[0], out[1], out[2]
+        return out[0], out[1], out[2], out[4]
     if kind == BRUSH:
-        return brush_point(fz, kappa, alpha, p[0], p[1], p[2], p[3], p[4], p[5])
-    if kind == DUGOFF:
-        return dugoff_point(fz, kappa, alpha, p[0], p[1], p[2], p[3], vx, p[4])
-    return linear_point(fz, kappa, alpha, p[0], p[1], p[2], p[3])
+        fx, fy, mz = brush_point(fz, kappa, alpha, p[0], p[1], p[2], p[3], p[4], p[5])
+    elif kind == DUGOFF:
+        fx, fy, mz = dugoff_point(fz, kappa, alpha, p[0], p[1], p[2], p[3], vx, p[4])
+    else:
+        fx, fy, mz = linear_point(fz, kappa, alpha, p[0], p[1], p[2], p[3])
+    return fx, fy, mz, 0.0
