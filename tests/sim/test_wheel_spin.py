@@ -18,6 +18,13 @@ from ..conftest import SEDAN
 MASS = 1500.0
 
 
+def rolling_moments(vehicle, speed):
+    """Rolling-resistance moment of each axle's tires at its static load [N m] (negative, ISO-W)."""
+    loads = static_loads(vehicle).axles[0]
+    tire = build_tire(vehicle.units[0].axles[0].tire)
+    return [2 * float(tire.evaluate(load / 2, 0.0, 0.0, vx=speed).my) for load in loads]
+
+
 def effective_radii(vehicle):
     """Effective rolling radius of each axle's tire at its static load (the MF vertical model)."""
     loads = static_loads(vehicle).axles[0]
@@ -45,9 +52,12 @@ def test_braking_follows_the_torque_and_stops_for_good():
                            brake_torque=[torque, torque])  # fmt: skip
     vx = result["vx"]
     during = (vx > 5.0) & (result.time > 1.0)
-    # the brakes also decelerate the wheels: m_eff = m + sum(I / R^2), I = 2 tires x IYY per axle
+    # the brakes also decelerate the wheels: m_eff = m + sum(I / R^2), I = 2 tires x IYY per axle; plus rolling
     inertia = 2 * build_tire(vehicle.units[0].axles[0].tire).parameters["IYY"]
-    expected = -torque * sum(1.0 / radius for radius in radii) / (MASS + sum(inertia / r**2 for r in radii))
+    forces = sum(
+        (-torque + moment) / radius for moment, radius in zip(rolling_moments(vehicle, 10.0), radii, strict=True)
+    )
+    expected = forces / (MASS + sum(inertia / r**2 for r in radii))
     assert np.median(result["longitudinal_acceleration"][during]) == pytest.approx(expected, rel=0.02)
     assert vx.min() > -1e-6  # never rolls backwards
     assert abs(vx[-1]) < 1e-3 and result.time[np.argmax(vx < 0.01)] < 12.0
@@ -70,7 +80,12 @@ def test_drive_torque_accelerates():
     radius = effective_radii(vehicle)[1]
     result = vdyn.simulate(vehicle, speed=5.0, duration=4.0, hold_speed=False, wheel_spin=True,
                            drive_torque=[None, 600.0])  # fmt: skip
-    assert result["longitudinal_acceleration"][2000] == pytest.approx(600.0 / (radius * MASS), rel=0.03)
+    radii = effective_radii(vehicle)
+    inertia = 2 * build_tire(vehicle.units[0].axles[0].tire).parameters["IYY"]
+    moments = rolling_moments(vehicle, 7.0)
+    forces = 600.0 / radius + sum(moment / r for moment, r in zip(moments, radii, strict=True))
+    expected = forces / (MASS + sum(inertia / r**2 for r in radii))
+    assert result["longitudinal_acceleration"][2000] == pytest.approx(expected, rel=0.03)
     assert result["slip_ratio_2"][2000] > 0.0
 
 
@@ -132,12 +147,11 @@ def test_torque_input_errors(kwargs, message):
 def test_free_rolling_decelerates_only_by_the_rolling_resistance():
     vehicle = load_vehicle("sedan_mf")
     result = vdyn.simulate(vehicle, speed=20.0, duration=6.0, hold_speed=False, wheel_spin=True)
-    loads = static_loads(vehicle).axles[0]
-    tire = build_tire(vehicle.units[0].axles[0].tire)
     radii = effective_radii(vehicle)
-    moments = [2 * float(tire.evaluate(load / 2, 0.0, 0.0, vx=20.0).my) for load in loads]
-    inertia = 2 * tire.parameters["IYY"]
+    moments = rolling_moments(vehicle, 20.0)
+    inertia = 2 * build_tire(vehicle.units[0].axles[0].tire).parameters["IYY"]
     expected = sum(m / r for m, r in zip(moments, radii, strict=True)) / (MASS + sum(inertia / r**2 for r in radii))
     assert expected < 0
     assert result["longitudinal_acceleration"][1000] == pytest.approx(expected, rel=0.02)
-    assert np.all(np.diff(result["vx"]) <= 0)
+    settled = result.time > 0.5  # after the start-up of the tread deflection
+    assert np.all(np.diff(result["vx"][settled]) <= 0)
