@@ -56,10 +56,10 @@ def axle_force(kind, stiffness, count, left, right, fz, kappa, alpha, speed):
 
 
 @njit(**JIT)
-def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right, out):
-    """Time derivative of the state; writes per-axle load, lateral force, aligning moment, slip angle,
-    longitudinal force, longitudinal slip and wheel speed into ``out`` (7 x axles) and returns
-    ``(dstate, a_x, a_y)`` [state units / s, m/s^2, m/s^2].
+def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right, out, dstate):
+    """Time derivative of the state into ``dstate`` [state units / s]; writes per-axle load, lateral force,
+    aligning moment, slip angle, longitudinal force, longitudinal slip and wheel speed into ``out``
+    (7 x axles) and returns ``(a_x, a_y)`` [m/s^2].
 
     ``p`` = (mass, yaw inertia, CG height, hold flag, set speed, speed gain, wheel-spin flag, relaxation flag);
     ``axles`` rows = (x, steer gain, tire count, static load, load-transfer coefficient, tire kind, cornering
@@ -75,7 +75,6 @@ def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right
     psi, vx, vy, r = state[2], state[3], state[4], state[5]
     n = axles.shape[0]
     lateral_offset = 6 + 2 * n if spin > 0.0 else 6
-    dstate = np.empty(state.shape[0])
     if hold > 0.0:  # the speed holder fixes a_x before any tire force is known: exact load transfer
         ax_prev = gain * (set_speed - vx) - vy * r
     force_x = force_y = moment = 0.0
@@ -121,7 +120,7 @@ def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right
     dstate[3] = ax + vy * r
     dstate[4] = ay - vx * r
     dstate[5] = moment / inertia
-    return dstate, ax, ay
+    return ax, ay
 
 
 @njit(**JIT)
@@ -135,34 +134,57 @@ def integrate(
     lift-off step)``; a terminal event stops the loop. ``ax0`` [m/s^2] is the longitudinal acceleration before
     the first step (for a run continued in chunks)."""
     n = (steer.shape[0] - 1) // 2
+    size = state0.shape[0]
     state = state0.copy()
+    stage, k1, k2, k3, k4 = np.empty(size), np.empty(size), np.empty(size), np.empty(size), np.empty(size)
     ax_prev = ax0
     scratch = np.empty((7, axles.shape[0]))
     lift_off = -1
     for k in range(n + 1):
         j = 2 * k
-        k1, ax, ay = derivatives(state, steer[j], drive[j], brake[j], ax_prev, p, axles, mf_left, mf_right,
-                                 axle_channels[k])  # fmt: skip
+        ax, ay = derivatives(state, steer[j], drive[j], brake[j], ax_prev, p, axles, mf_left, mf_right,
+                             axle_channels[k], k1)  # fmt: skip
         states[k] = state
         accelerations[k, 0], accelerations[k, 1] = ax, ay
-        if not np.all(np.isfinite(state)) or not np.isfinite(ax) or not np.isfinite(ay):
+        if not (math.isfinite(ax) and math.isfinite(ay) and _all_finite(state)):
             return k, DIVERGENCE, k, lift_off
-        if lift_off < 0 and np.any(axle_channels[k, 0] <= 0.0):
+        if lift_off < 0 and _any_unloaded(axle_channels[k, 0]):
             lift_off = k
         if abs(math.atan2(state[4], abs(state[3]))) > spin_limit:
             return k + 1, SPIN_OUT, k, lift_off
         if k == n:
             break
         h = j + 1
-        k2 = derivatives(state + 0.5 * dt * k1, steer[h], drive[h], brake[h], ax_prev, p, axles, mf_left, mf_right,
-                         scratch)[0]  # fmt: skip
-        k3 = derivatives(state + 0.5 * dt * k2, steer[h], drive[h], brake[h], ax_prev, p, axles, mf_left, mf_right,
-                         scratch)[0]  # fmt: skip
-        k4 = derivatives(state + dt * k3, steer[j + 2], drive[j + 2], brake[j + 2], ax_prev, p, axles, mf_left,
-                         mf_right, scratch)[0]  # fmt: skip
-        state = state + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        for m in range(size):
+            stage[m] = state[m] + 0.5 * dt * k1[m]
+        derivatives(stage, steer[h], drive[h], brake[h], ax_prev, p, axles, mf_left, mf_right, scratch, k2)
+        for m in range(size):
+            stage[m] = state[m] + 0.5 * dt * k2[m]
+        derivatives(stage, steer[h], drive[h], brake[h], ax_prev, p, axles, mf_left, mf_right, scratch, k3)
+        for m in range(size):
+            stage[m] = state[m] + dt * k3[m]
+        derivatives(stage, steer[j + 2], drive[j + 2], brake[j + 2], ax_prev, p, axles, mf_left, mf_right, scratch,
+                    k4)  # fmt: skip
+        for m in range(size):
+            state[m] += dt / 6.0 * (k1[m] + 2.0 * k2[m] + 2.0 * k3[m] + k4[m])
         ax_prev = ax
     return n + 1, 0, -1, lift_off
+
+
+@njit(**JIT)
+def _all_finite(values):
+    for value in values:
+        if not math.isfinite(value):
+            return False
+    return True
+
+
+@njit(**JIT)
+def _any_unloaded(loads):
+    for load in loads:
+        if load <= 0.0:
+            return True
+    return False
 
 
 @njit(parallel=True, **JIT)

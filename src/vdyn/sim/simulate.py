@@ -187,9 +187,11 @@ def _reference_integration(setup, steer):
         return drive, brake
 
     def rhs(t, state):
-        rate, last_ax[0], _ = single_track.derivatives(
-            state, steer_at(t), *torques(t), last_ax[0], setup.params, setup.axles, setup.left, setup.right, scratch
-        )
+        rate = np.empty_like(state)
+        last_ax[0], _ = single_track.derivatives(
+            state, steer_at(t), *torques(t), last_ax[0], setup.params, setup.axles, setup.left, setup.right, scratch,
+            rate,
+        )  # fmt: skip
         return rate
 
     solution = solve_ivp(rhs, (0.0, times[-1]), setup.state0, method="DOP853", t_eval=times, **REFERENCE_TOLERANCES)
@@ -197,10 +199,11 @@ def _reference_integration(setup, steer):
     done = states.shape[0]
     accelerations = np.zeros((done, 2))
     channels = np.zeros((done, single_track.N_AXLE_CHANNELS, n))
+    rate = np.empty(states.shape[1])
     for k in range(done):
-        _, accelerations[k, 0], accelerations[k, 1] = single_track.derivatives(
+        accelerations[k] = single_track.derivatives(
             states[k], setup.steer[2 * k], setup.drive[2 * k], setup.brake[2 * k], 0.0, setup.params, setup.axles,
-            setup.left, setup.right, channels[k],
+            setup.left, setup.right, channels[k], rate,
         )  # fmt: skip
     return states, accelerations, channels, (done, 0, -1, -1)
 
