@@ -20,7 +20,8 @@ With ``hold_speed`` an ideal speed controller applies ``F_drive`` at the CG so t
 ``dv_x/dt = k (v_set - v_x)``; without it the vehicle coasts. Optional wheel spin (see :func:`derivatives`) adds
 a wheel speed and a longitudinal tread deflection per axle, driven by drive and brake torques; the tire then
 works in combined slip. Optional tire relaxation adds a lateral tread deflection per axle (first-order lag of
-the slip angle with the relaxation length). Not yet modelled: aerodynamics.
+the slip angle with the relaxation length). Aerodynamic drag acts at the CG (so it shifts load by ``m a_x h``
+like any longitudinal force); lift unloads the axles in proportion to their static loads.
 Integration: classical Runge-Kutta (4th order) at a fixed step, compiled.
 """
 
@@ -36,7 +37,7 @@ JIT = {"cache": True, "error_model": "numpy"}
 AXLE_STIFFNESS = -1
 N_STATES = 6  # without wheel spin; with it 6 + 2 x axles
 N_AXLE_CHANNELS = 7
-N_AXLE_COLUMNS = 13
+N_AXLE_COLUMNS = 14
 #: Terminal event codes of the kernel (lift-off is reported separately, it does not stop a run).
 DIVERGENCE, SPIN_OUT = 1, 2
 
@@ -61,10 +62,11 @@ def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right
     aligning moment, slip angle, longitudinal force, longitudinal slip and wheel speed into ``out``
     (7 x axles) and returns ``(a_x, a_y)`` [m/s^2].
 
-    ``p`` = (mass, yaw inertia, CG height, hold flag, set speed, speed gain, wheel-spin flag, relaxation flag);
+    ``p`` = (mass, yaw inertia, CG height, hold flag, set speed, speed gain, wheel-spin flag, relaxation flag,
+    drag factor ``rho C_D A / 2`` [kg/m], lift factor ``rho C_L A / 2`` [kg/m]);
     ``axles`` rows = (x, steer gain, tire count, static load, load-transfer coefficient, tire kind, cornering
     stiffness, wheel radius, axle spin inertia, longitudinal relaxation length, low-speed tread damping, brake
-    smoothing speed, lateral relaxation length);
+    smoothing speed, lateral relaxation length, share of the lift);
     ``drive`` and ``brake`` are the axle torques [N m] (brake >= 0, opposing the spin). With wheel spin the
     state continues with the wheel speed of each axle [rad/s] and then its tread deflection ``u`` [m]:
     ``du/dt = (omega R - v) - |v| u / sigma`` and the tire sees ``kappa' = u / sigma`` (transient slip,
@@ -72,6 +74,7 @@ def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right
     deflection ``y`` [m] of each axle: ``dy/dt = v_lat - |v| y / sigma_y`` and ``tan(alpha') = y / sigma_y``.
     """
     mass, inertia, height, hold, set_speed, gain, spin, relax = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
+    drag, lift = p[8], p[9]
     psi, vx, vy, r = state[2], state[3], state[4], state[5]
     n = axles.shape[0]
     lateral_offset = 6 + 2 * n if spin > 0.0 else 6
@@ -91,7 +94,7 @@ def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right
             alpha = math.atan(deflection_y / sigma_y)
         else:
             alpha = math.atan2(v_lat, abs(v_long))
-        fz = max(axles[i, 3] + axles[i, 4] * mass * ax_prev * height, 0.0)
+        fz = max(axles[i, 3] + axles[i, 4] * mass * ax_prev * height - axles[i, 13] * lift * vx * vx, 0.0)
         kappa = omega = 0.0
         if spin > 0.0:
             radius, sigma = axles[i, 7], axles[i, 9]
@@ -111,6 +114,7 @@ def derivatives(state, delta, drive, brake, ax_prev, p, axles, mf_left, mf_right
         moment += x * (fx * s + fy * c) + mz
         out[0, i], out[1, i], out[2, i], out[3, i] = fz, fy, mz, alpha
         out[4, i], out[5, i], out[6, i] = fx, kappa, omega
+    force_x -= drag * vx * abs(vx)
     holder = mass * (gain * (set_speed - vx) - vy * r) - force_x if hold > 0.0 else 0.0
     ax = (force_x + holder) / mass
     ay = force_y / mass

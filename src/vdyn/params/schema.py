@@ -69,6 +69,25 @@ class Axle(Schema):
         return 2 * self.tires_per_side
 
 
+class Aerodynamics(Schema):
+    """Aerodynamic forces of a unit: drag ``1/2 rho C_D A v^2`` at the CG, lift ``1/2 rho C_L A v^2`` (positive up)
+    taken off the axles in proportion to their static loads.
+
+    Attributes
+    ----------
+    drag_area : float
+        ``C_D A`` [m^2].
+    lift_area : float
+        ``C_L A`` [m^2], positive for lift (negative for downforce).
+    air_density : float
+        [kg/m^3]; default 1.204 (20 deg C, sea level).
+    """
+
+    drag_area: Annotated[float, Field(ge=0.0, le=50.0)]
+    lift_area: Annotated[float, Field(ge=-50.0, le=50.0)] = 0.0
+    air_density: Annotated[float, Field(gt=0.0, le=2.0)] = 1.204
+
+
 UnitKind = Literal["car", "truck", "tractor", "semitrailer", "dolly", "full_trailer", "trailer", "bus"]
 
 
@@ -89,6 +108,8 @@ class Unit(Schema):
         What the unit is (car, truck, tractor, semitrailer, dolly, full_trailer, trailer, bus).
     cg_height : float, optional
         Height of the CG above the ground [m].
+    aero : Aerodynamics, optional
+        Aerodynamic drag and lift (used by the simulation models).
     notes : str, optional
         Free text.
     """
@@ -99,6 +120,7 @@ class Unit(Schema):
     axles: list[Axle] = Field(default_factory=list)
     kind: UnitKind | None = None
     cg_height: Annotated[float, Field(ge=0.0, le=10.0)] | None = None
+    aero: Aerodynamics | None = None
     notes: str | None = None
 
     @property

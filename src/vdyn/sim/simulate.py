@@ -151,7 +151,9 @@ def _axle_table(vehicle: Vehicle, wheel_spin=False, relaxation=False):
                      sigma, damping, 1.0, sigma_y])  # fmt: skip
         left.append(left_vector)
         right.append(right_vector)
-    return np.array(rows), np.array(left), np.array(right), determinate
+    table = np.array(rows)
+    table = np.column_stack([table, table[:, 3] / table[:, 3].sum()])  # share of the aerodynamic lift
+    return table, np.array(left), np.array(right), determinate
 
 
 METHODS = ("rk4", "reference")
@@ -387,8 +389,11 @@ def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel
         "load_transfer": bool(determinate and unit.cg_height),
         "vdyn_version": __version__,
     }
+    aero = unit.aero
+    drag = 0.5 * aero.air_density * aero.drag_area if aero else 0.0
+    lift = 0.5 * aero.air_density * aero.lift_area if aero else 0.0
     params = [unit.mass, unit.yaw_inertia, unit.cg_height or 0.0, float(hold_speed), speed, SPEED_GAIN,
-              float(wheel_spin), float(tire_relaxation)]  # fmt: skip
+              float(wheel_spin), float(tire_relaxation), drag, lift]  # fmt: skip
     return _Setup(
         vehicle=vehicle,
         steps=steps,
