@@ -14,6 +14,7 @@ from vdyn.params.schema import Vehicle
 from vdyn.params.static import axle_groups, static_loads
 from vdyn.sim.result import Event, Result
 from vdyn.tires.compiled import VECTOR_LENGTH, compiled_tire
+from vdyn.tires.magic_formula import MagicFormulaTire
 from vdyn.tires.vehicle import build_tire
 
 MODELS = ("single_track",)
@@ -28,8 +29,9 @@ TREAD_DAMPING_RATIO = 0.5
 SPIN_OUT_SIDESLIP = math.radians(45.0)
 
 
-def _steer_samples(steer, dt, steps):
-    """Steer input [rad] at ``t_k`` and ``t_k + dt/2``: from a callable of time or a ``(times, values)`` pair."""
+def _input_samples(steer, dt, steps):
+    """An input (steer [rad], torque [N m]) at ``t_k`` and ``t_k + dt/2``: from a callable of time or a
+    ``(times, values)`` pair; None is zero."""
     times = np.arange(2 * steps + 1) * (dt / 2.0)
     if callable(steer):
         try:
@@ -64,8 +66,8 @@ def _torque_samples(torques, count, dt, steps, name):
     for i, torque in enumerate(torques):
         if torque is None:
             continue
-        samples[:, i] = _steer_samples(lambda t, value=torque: np.full_like(t, float(value)), dt, steps) if isinstance(
-            torque, (int, float)) else _steer_samples(torque, dt, steps)  # fmt: skip
+        constant = isinstance(torque, (int, float))
+        samples[:, i] = float(torque) if constant else _input_samples(torque, dt, steps)
     if name == "brake_torque" and np.any(samples < 0):
         raise SimulationError("brake_torque: brake torques are magnitudes, >= 0 N m")
     return samples
@@ -91,7 +93,7 @@ def _spin_columns(axle, index, tire, load):
     if tire is None:
         raise ModelError(f"{where}: wheel spin needs a tire (not only a cornering_stiffness)")
     per_tire = load / axle.tire_count
-    if hasattr(tire, "vector"):  # Magic Formula: radius, relaxation length and inertia from the file
+    if isinstance(tire, MagicFormulaTire):  # radius, relaxation length and inertia from the file
         out = tire.evaluate(per_tire, 0.0, 0.0)
         radius = axle.wheel_radius or float(out.effective_radius)
         inertia = axle.wheel_inertia or tire.parameters["IYY"]
@@ -115,7 +117,7 @@ def _lateral_relaxation(axle, index, tire, load):
     where = f"units[0].axles[{index}]"
     if tire is None:
         raise ModelError(f"{where}: tire relaxation needs a tire (not only a cornering_stiffness)")
-    if hasattr(tire, "vector"):
+    if isinstance(tire, MagicFormulaTire):
         return float(tire.evaluate(load / axle.tire_count, 0.0, 0.0).relaxation_length_y)
     if tire.spec.relaxation_length_y is None:
         raise ModelError(f"{where}: tire relaxation with a {tire.name} tire needs tire.relaxation_length_y")
@@ -398,7 +400,7 @@ def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel
         vehicle=vehicle,
         steps=steps,
         dt=dt,
-        steer=_steer_samples(steer, dt, steps),
+        steer=_input_samples(steer, dt, steps),
         drive=drive,
         brake=brake,
         state0=np.array(state0),
