@@ -68,6 +68,8 @@ def _torque_samples(torques, count, dt, steps, name):
             continue
         constant = isinstance(torque, (int, float))
         samples[:, i] = float(torque) if constant else _input_samples(torque, dt, steps)
+    if not np.all(np.isfinite(samples)):
+        raise SimulationError(f"{name}: an input has non-finite values")
     if name == "brake_torque" and np.any(samples < 0):
         raise SimulationError("brake_torque: brake torques are magnitudes, >= 0 N m")
     return samples
