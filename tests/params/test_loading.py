@@ -105,6 +105,15 @@ def test_range_message_gives_the_unit():
     assert "[kg]" in _error(data)
 
 
+def test_optional_unit_keys_are_accepted():
+    data = copy.deepcopy(SEDAN)
+    data["units"][0].update(steering_ratio=16.0, cg_height=0.55, notes="test", kind="car")
+    data["units"][0]["axles"][0].update(name="front", track=1.55)
+    assert vehicle_from_dict(data).units[0].steering_ratio == 16.0
+    data["units"][0]["steering_ratio"] = 0.0
+    assert "steering_ratio = 0.0" in _error(data)
+
+
 def test_missing_key():
     data = copy.deepcopy(SEDAN)
     del data["units"][0]["yaw_inertia"]

@@ -110,6 +110,8 @@ class Unit(Schema):
         Height of the CG above the ground [m].
     aero : Aerodynamics, optional
         Aerodynamic drag and lift (used by the simulation models).
+    steering_ratio : float, optional
+        Steering-wheel angle per road-wheel angle of a steer gain 1 [-] (for steering-wheel inputs and reports).
     notes : str, optional
         Free text.
     """
@@ -121,6 +123,7 @@ class Unit(Schema):
     kind: UnitKind | None = None
     cg_height: Annotated[float, Field(ge=0.0, le=10.0)] | None = None
     aero: Aerodynamics | None = None
+    steering_ratio: Annotated[float, Field(gt=0.0, le=100.0)] | None = None
     notes: str | None = None
 
     @property
