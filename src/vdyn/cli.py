@@ -407,7 +407,7 @@ def _load_tire(path):
 @user_errors
 def tire_info(file: TireFileArg):
     """Model version, dimensions, stiffness and friction at nominal load, and the coefficient check."""
-    from vdyn.tires import check_coefficients, cornering_stiffness_at_load
+    from vdyn.tires import check_coefficients
 
     tire = _load_tire(file)
     p = tire.parameters
@@ -424,7 +424,7 @@ def tire_info(file: TireFileArg):
     table.add_row("nominal load FNOMIN", f"{fz0:.5g} N")
     table.add_row("pressure", f"{p['INFLPRES'] / 1e5:.4g} bar (nominal {p['NOMPRES'] / 1e5:.4g} bar)")
     table.add_row("reference speed LONGVL", f"{p['LONGVL']:.4g} m/s")
-    stiffness = cornering_stiffness_at_load(tire, fz0)
+    stiffness = tire.cornering_stiffness(fz0)
     table.add_row(
         "cornering stiffness",
         f"{stiffness:.6g} N/rad = {stiffness * DEG:.5g} N/deg at zero slip "

@@ -10,8 +10,7 @@ from vdyn.errors import ParameterError
 from vdyn.linear import steady_state_handling
 from vdyn.params import load_vehicle, vehicle_from_dict
 from vdyn.params.static import static_loads
-from vdyn.tires import Fiala, cornering_stiffness_at_load, load, with_tire_stiffness
-from vdyn.tires.vehicle import aligning_stiffness_at_load
+from vdyn.tires import Fiala, load, with_tire_stiffness
 from vdyn.units import G
 
 from ..conftest import SEDAN
@@ -52,9 +51,9 @@ def test_magic_formula_tire_at_the_static_load(tmp_path):
         tire = load(source)
     resolved = with_tire_stiffness(vehicle)
     for axle, axle_load in zip(resolved.units[0].axles, loads, strict=True):
-        assert axle.cornering_stiffness == pytest.approx(2 * cornering_stiffness_at_load(tire, axle_load / 2), rel=1e-9)
+        assert axle.cornering_stiffness == pytest.approx(2 * tire.cornering_stiffness(axle_load / 2), rel=1e-9)
     for axle, axle_load in zip(resolved.units[0].axles, loads, strict=True):
-        assert axle.aligning_stiffness == pytest.approx(2 * aligning_stiffness_at_load(tire, axle_load / 2), rel=1e-9)
+        assert axle.aligning_stiffness == pytest.approx(2 * tire.aligning_stiffness(axle_load / 2), rel=1e-9)
         assert axle.aligning_stiffness > 0
     handling = steady_state_handling(vehicle)  # the linear layer resolves the tires itself
     (cf, cmf), (cr, cmr) = ((axle.cornering_stiffness, axle.aligning_stiffness) for axle in resolved.units[0].axles)

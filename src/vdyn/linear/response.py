@@ -109,15 +109,14 @@ def is_stable(system: LinearSystem) -> bool:
     return bool(np.all(system.eigenvalues().real < 0.0))
 
 
-def _grid(system: LinearSystem, duration=None):
+def _grid(system: LinearSystem):
     """Time grid fine enough to bracket the first peak and the 90 % crossing of any output."""
     eigenvalues = system.eigenvalues()
     slowest = np.min(-eigenvalues.real)
     fastest = np.max(np.abs(eigenvalues))
-    if duration is None:
-        duration = HORIZON_TIME_CONSTANTS / slowest
-        if np.any(eigenvalues.imag != 0):
-            duration = max(duration, 2 * np.pi / np.min(np.abs(eigenvalues.imag[eigenvalues.imag != 0])))
+    duration = HORIZON_TIME_CONSTANTS / slowest
+    if np.any(eigenvalues.imag != 0):
+        duration = max(duration, 2 * np.pi / np.min(np.abs(eigenvalues.imag[eigenvalues.imag != 0])))
     points = int(np.clip(50 * duration * max(fastest, 1e-9) / (2 * np.pi), 2000, 200_000))
     return np.linspace(0.0, duration, points)
 

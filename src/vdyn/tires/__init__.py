@@ -9,7 +9,7 @@ from vdyn.tires.base import TireModel, TireOutput
 from vdyn.tires.magic_formula import MagicFormulaTire, MissingCoefficientsWarning, load
 from vdyn.tires.magic_formula.check import Finding, check_coefficients
 from vdyn.tires.models import AnalyticalTire, Brush, Dugoff, Fiala, Gim, Linear
-from vdyn.tires.vehicle import build_tire, cornering_stiffness_at_load, with_tire_stiffness
+from vdyn.tires.vehicle import build_tire, with_tire_stiffness
 
 __all__ = [
     "AnalyticalTire",
@@ -25,7 +25,6 @@ __all__ = [
     "TireOutput",
     "build_tire",
     "check_coefficients",
-    "cornering_stiffness_at_load",
     "load",
     "with_tire_stiffness",
 ]

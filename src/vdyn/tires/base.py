@@ -90,6 +90,10 @@ def trail_output(fx, fy, trail, cornering_stiffness, slip_stiffness, mu=None) ->
     )
 
 
+#: Slip-angle step of the central difference that gives the zero-slip stiffnesses [rad].
+SLIP_STEP = 1e-9
+
+
 class TireModel:
     """Interface of all tire models: ``evaluate`` broadcasts over numpy arrays and returns a TireOutput."""
 
@@ -98,6 +102,19 @@ class TireModel:
     def evaluate(self, fz, kappa, alpha, gamma=0.0, vx=None, pressure=None) -> TireOutput:  # pragma: no cover
         raise NotImplementedError
 
-    def cornering_stiffness(self, fz) -> np.ndarray:
-        """Cornering stiffness in the vehicle convention, positive, at load ``fz`` [N] -> [N/rad]."""
-        return vehicle_cornering_stiffness(np.asarray(self.evaluate(fz, 0.0, 0.0).cornering_stiffness))
+    def zero_slip_stiffness(self, fz) -> tuple[float, float]:
+        """Cornering and aligning stiffness at zero slip of one tire at load ``fz`` [N]: ``(C, C_M)`` in the
+        vehicle convention [N/rad, N m/rad] (``C = -dFy/dalpha``, ``C_M = dMz/dalpha`` in ISO-W), by a central
+        difference of ``SLIP_STEP`` so that shifted (ply-steer, conicity) curves are measured where they are
+        used, at zero slip."""
+        step = self.evaluate(np.array([fz, fz]), 0.0, np.array([SLIP_STEP, -SLIP_STEP]))
+        slope = (step.fy[0] - step.fy[1]) / (2 * SLIP_STEP)
+        return float(vehicle_cornering_stiffness(slope)), float((step.mz[0] - step.mz[1]) / (2 * SLIP_STEP))
+
+    def cornering_stiffness(self, fz) -> float:
+        """Cornering stiffness at zero slip, vehicle convention (positive), at load ``fz`` [N] -> [N/rad]."""
+        return self.zero_slip_stiffness(fz)[0]
+
+    def aligning_stiffness(self, fz) -> float:
+        """Aligning stiffness ``C_M`` at zero slip (``M_z = -C_M alpha_vehicle``) at load ``fz`` [N] -> [N m/rad]."""
+        return self.zero_slip_stiffness(fz)[1]

@@ -2,9 +2,6 @@
 
 from functools import lru_cache
 
-import numpy as np
-
-from vdyn.conventions import vehicle_cornering_stiffness
 from vdyn.errors import ParameterError
 from vdyn.params.schema import Vehicle
 from vdyn.params.static import static_loads
@@ -12,9 +9,6 @@ from vdyn.params.tires import MagicFormulaSpec
 from vdyn.tires.base import TireModel
 from vdyn.tires.magic_formula import load
 from vdyn.tires.models import AnalyticalTire
-
-#: Slip-angle step of the central difference that gives the cornering stiffness at zero slip [rad].
-SLIP_STEP = 1e-7
 
 
 @lru_cache(maxsize=64)
@@ -27,23 +21,6 @@ def build_tire(spec) -> TireModel:
     if isinstance(spec, MagicFormulaSpec):
         return _load_cached(spec.file, spec.side.upper() if spec.side else None)
     return AnalyticalTire.from_spec(spec)
-
-
-def _slip_derivatives(tire: TireModel, load):
-    step = tire.evaluate(np.array([load, load]), 0.0, np.array([SLIP_STEP, -SLIP_STEP]))
-    slope = (step.fy[0] - step.fy[1]) / (2 * SLIP_STEP)
-    return vehicle_cornering_stiffness(slope), (step.mz[0] - step.mz[1]) / (2 * SLIP_STEP)
-
-
-def cornering_stiffness_at_load(tire: TireModel, load) -> float:
-    """Cornering stiffness at zero slip, positive, of one tire at vertical load ``load`` [N] -> [N/rad]."""
-    return float(_slip_derivatives(tire, load)[0])
-
-
-def aligning_stiffness_at_load(tire: TireModel, load) -> float:
-    """Aligning stiffness ``dMz/dalpha`` (ISO-W) at zero slip of one tire at ``load`` [N] -> [N m/rad]; positive
-    for a normal tire, and equal to ``C_M`` of the vehicle convention (``M_z = -C_M alpha_vehicle``)."""
-    return float(_slip_derivatives(tire, load)[1])
 
 
 def with_tire_stiffness(vehicle: Vehicle) -> Vehicle:
@@ -75,7 +52,7 @@ def with_tire_stiffness(vehicle: Vehicle) -> Vehicle:
                         f"units[{j}].axles[{i}]: the static axle load is indeterminate; give static_load [N] "
                         "or cornering_stiffness [N/rad]"
                     )
-                lateral, aligning = _slip_derivatives(build_tire(axle.tire), load / axle.tire_count)
+                lateral, aligning = build_tire(axle.tire).zero_slip_stiffness(load / axle.tire_count)
                 update = {}
                 if axle.cornering_stiffness is None:
                     update["cornering_stiffness"] = float(axle.tire_count * lateral)
