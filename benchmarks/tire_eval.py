@@ -60,7 +60,7 @@ def main():
     gamma = rng.uniform(-0.05, 0.05, n)
     vx = np.full(n, tire.parameters["LONGVL"])
     zeros = np.zeros(n)
-    out = np.empty((n, N_OUT))
+    out = np.empty((N_OUT, n))
 
     start = time.perf_counter()
     mf_batch(tire.vector, fz, kappa, alpha, gamma, vx, zeros, zeros, False, out)

@@ -19,7 +19,7 @@ from vdyn.tires.brush import brush_point
 from vdyn.tires.dugoff import dugoff_point
 from vdyn.tires.linear import linear_point
 from vdyn.tires.magic_formula.coefficients import N_PARAMETERS, C
-from vdyn.tires.magic_formula.kernel import mf_point
+from vdyn.tires.magic_formula.kernel import mf_forces
 
 LINEAR, MAGIC_FORMULA, BRUSH, DUGOFF = 0, 1, 2, 3
 #: Length of every packed parameter vector (the Magic Formula's is the longest).
@@ -76,7 +76,7 @@ def with_friction(kind, vector, factor):
 def tire_force(kind, p, fz, kappa, alpha, gamma, vx):
     """Forces, aligning and rolling-resistance moment of one tire, ISO-W: ``(fx, fy, mz, my)``."""
     if kind == MAGIC_FORMULA:
-        out = mf_point(p, fz, kappa, alpha, gamma, vx, 0.0, 0.0, False)
+        out = mf_forces(p, fz, kappa, alpha, gamma, vx, 0.0)
         return out[0], out[1], out[2], out[4]
     if kind == BRUSH:
         fx, fy, mz = brush_point(fz, kappa, alpha, p[0], p[1], p[2], p[3], p[4], p[5])

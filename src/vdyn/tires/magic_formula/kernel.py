@@ -1,8 +1,9 @@
 r"""Compiled Magic Formula evaluation (MF 5.2 / PAC2002, MF 6.1, MF 6.2), steady state, no turn slip.
 
 :func:`mf_point` evaluates one operating point from a parameter vector ``p`` (see
-:mod:`~vdyn.tires.magic_formula.coefficients`) and returns a tuple indexed by :class:`Out`; it is a numba
-function that simulation kernels call directly. :func:`mf_batch` loops over arrays in compiled code.
+:mod:`~vdyn.tires.magic_formula.coefficients`) and returns a tuple indexed by :class:`Out`; :func:`mf_forces`,
+the forces and moments alone, is what simulation kernels call. :func:`mf_batch` loops over arrays in compiled,
+vectorised code. The elementary functions are :mod:`vdyn.vector_math`'s, so that loops over points vectorise.
 
 Inputs follow the MF-Tyre standard (ISO-W axes, :mod:`vdyn.conventions`): vertical load ``fz`` [N], longitudinal
 slip ``kappa = -V_sx/|V_x|`` [-], slip angle ``alpha`` with ``tan(alpha) = V_sy/|V_x|`` [rad], inclination
@@ -24,6 +25,7 @@ import math
 
 from numba import njit, prange
 
+from vdyn import vector_math as vm
 from vdyn.tires.magic_formula.coefficients import C
 
 Out = enum.IntEnum(
@@ -48,29 +50,29 @@ EPS = 1e-6  # Pacejka (4.E6a)
 JIT = {"cache": True, "error_model": "numpy", "fastmath": {"nsz", "arcp", "contract", "afn", "reassoc"}}
 
 
-@njit(**JIT)
+@njit(inline="always", **JIT)
 def _sign(x):
     return 1.0 if x >= 0.0 else -1.0
 
 
-@njit(**JIT)
+@njit(inline="always", **JIT)
 def _magic(b, c, d, e, x):
     """The Magic Formula ``D sin(C atan(B x - E (B x - atan(B x))))``."""
     bx = b * x
-    return d * math.sin(c * math.atan(bx - e * (bx - math.atan(bx))))
+    return d * vm.sin(c * vm.atan(bx - e * (bx - vm.atan(bx))))
 
 
-@njit(**JIT)
+@njit(inline="always", **JIT)
 def _cos_atan(x):
     """``cos(atan(x))`` without the trigonometry."""
     return 1.0 / math.sqrt(1.0 + x * x)
 
 
-@njit(**JIT)
+@njit(inline="always", **JIT)
 def _weight(b, c, e, x):
     """Combined-slip weighting cosine ``cos(C atan(B x - E (B x - atan(B x))))``."""
     bx = b * x
-    return math.cos(c * math.atan(bx - e * (bx - math.atan(bx))))
+    return vm.cos(c * vm.atan(bx - e * (bx - vm.atan(bx))))
 
 
 @njit(**JIT)
@@ -135,22 +137,18 @@ def _loaded_radius(p, fz, fz_low, gamma, omega, romega, dpi, fx, fy, version):
     return (1e-6 if fz_low == 0.0 else rho), max(romega - rho, 0.0)
 
 
-@njit(**JIT)
-def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
-    """Evaluate the Magic Formula at one operating point; see the module docstring for inputs and units.
+@njit(inline="always", **JIT)
+def _inputs(p, fz, kappa, alpha, gamma, vx, pressure):
+    """Inputs after mirroring, low-speed reduction and the ``[*_RANGE]`` limits.
 
-    ``full`` False skips the vertical model, contact patch and relaxation lengths (their outputs are 0).
-    Returns a tuple of :data:`N_OUT` floats indexed by :class:`Out` (forces [N], moments [N m], lengths [m],
-    stiffnesses [N] and [N/rad] in ISO-W signs, friction [-], spin [rad/s], clip bits).
+    Returns ``(fz, kappa, alpha, tan_alpha, gamma, pressure, smooth, clipped, raw_fz, raw_kappa, fz_low)``:
+    ``smooth`` is the low-speed factor of the shifts, ``raw_*`` the unclipped values, ``fz_low`` the load used by
+    Mz and the vertical model.
     """
-    version = p[C.VERSION]
-    mf52 = version == 52.0
     mirror = p[C.MIRROR]
     alpha *= mirror
     gamma *= mirror
     clipped = 0.0
-
-    # --- inputs: low speed, limits ---------------------------------------------------------------------------
     raw_fz = fz if fz > 0.0 else 0.0
     raw_kappa = kappa
     press = pressure if pressure > 0.0 else p[C.INFLPRES]
@@ -158,15 +156,15 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     smooth = 1.0
     if vxlow > 0.0 and abs(vx) <= vxlow:
         kappa *= abs(vx) / vxlow
-        smooth = 1.0 - 0.5 * (1.0 + math.cos(math.pi * vx / vxlow))
-    tan_alpha = math.tan(alpha)
+        smooth = 1.0 - 0.5 * (1.0 + vm.cos(math.pi * vx / vxlow))
+    tan_alpha = vm.tan(alpha)
     speed_sum = abs(vx) + abs(tan_alpha * vx)
     if vxlow > 0.0 and speed_sum < vxlow:  # low-speed reduction of the slip angle
         alpha *= speed_sum / vxlow
-        tan_alpha = math.tan(alpha)
+        tan_alpha = vm.tan(alpha)
     if alpha < p[C.ALPMIN] or alpha > p[C.ALPMAX]:
         alpha = min(max(alpha, p[C.ALPMIN]), p[C.ALPMAX])
-        tan_alpha = math.tan(alpha)
+        tan_alpha = vm.tan(alpha)
         clipped += 4.0
     if gamma < p[C.CAMMIN] or gamma > p[C.CAMMAX]:
         gamma = min(max(gamma, p[C.CAMMIN]), p[C.CAMMAX])
@@ -181,7 +179,25 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     if kappa < p[C.KPUMIN] or kappa > p[C.KPUMAX]:
         kappa = min(max(kappa, p[C.KPUMIN]), p[C.KPUMAX])
         clipped += 2.0
-    fz_low = 0.0 if raw_fz <= 0.0 else max(fz, p[C.FZMIN])  # load used by Mz and the vertical model
+    fz_low = 0.0 if raw_fz <= 0.0 else max(fz, p[C.FZMIN])
+    return fz, kappa, alpha, tan_alpha, gamma, press, smooth, clipped, raw_fz, raw_kappa, fz_low
+
+
+@njit(inline="always", **JIT)
+def mf_forces(p, fz, kappa, alpha, gamma, vx, pressure):
+    """Forces and moments at one operating point; see the module docstring for inputs and units.
+
+    Returns ``(fx, fy, mz, mx, my, trail, residual_torque, slip_stiffness, cornering_stiffness, mu_x, mu_y,
+    clipped)``: forces [N] and moments [N m] in ISO-W axes, the pneumatic trail [m], stiffnesses [N] and
+    [N/rad], friction [-] and the clip bits. Branch-free enough for LLVM to vectorise a loop of calls.
+    """
+    version = p[C.VERSION]
+    mf52 = version == 52.0
+    mirror = p[C.MIRROR]
+    fz, kappa, alpha, tan_alpha, gamma, press, smooth, clipped, raw_fz, raw_kappa, fz_low = _inputs(
+        p, fz, kappa, alpha, gamma, vx, pressure
+    )
+    vxlow = p[C.VXLOW]
 
     # --- basic quantities (4.E1-4.E8) -----------------------------------------------------------------------
     r0, fz0, v0 = p[C.UNLOADED_RADIUS], p[C.FNOMIN], p[C.LONGVL]
@@ -190,7 +206,7 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     dpi = (press - p[C.NOMPRES]) / p[C.NOMPRES]
     sign_vx = _sign(vx)
     alpha_s = tan_alpha * sign_vx
-    gamma_s = math.sin(gamma)
+    gamma_s = vm.sin(gamma)
     gamma_y = gamma_s * p[C.LGAY] if mf52 else gamma_s
     gamma_z = gamma_s * p[C.LGAZ] if mf52 else gamma_s
     gamma_x = gamma * p[C.LGAX] if mf52 else gamma
@@ -207,7 +223,7 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     if fz == 0.0:
         mux = 0.0
     dx = mux * fz
-    kxk = fz * (p[C.PKX1] + p[C.PKX2] * dfz) * math.exp(p[C.PKX3] * dfz)
+    kxk = fz * (p[C.PKX1] + p[C.PKX2] * dfz) * vm.exp(p[C.PKX3] * dfz)
     kxk *= (1.0 + p[C.PPX1] * dpi + p[C.PPX2] * dpi**2) * p[C.LKX]
     bx = kxk / (cx * dx + EPS * _sign(dx))
     shx = (p[C.PHX1] + p[C.PHX2] * dfz) * p[C.LHX] * smooth
@@ -221,9 +237,7 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     # --- pure side slip (4.E19-4.E30) -----------------------------------------------------------------------
     pressure_ky = 1.0 + p[C.PPY1] * dpi
     kya = p[C.PKY1] * fz0p * pressure_ky * (1.0 - p[C.PKY3] * abs(gamma_y)) * p[C.LKY]
-    kya *= math.sin(
-        p[C.PKY4] * math.atan((fz / fz0p) / ((p[C.PKY2] + p[C.PKY5] * gamma_y**2) * (1.0 + p[C.PPY2] * dpi)))
-    )
+    kya *= vm.sin(p[C.PKY4] * vm.atan((fz / fz0p) / ((p[C.PKY2] + p[C.PKY5] * gamma_y**2) * (1.0 + p[C.PPY2] * dpi))))
     svy_gamma = fz * (p[C.PVY3] + p[C.PVY4] * dfz) * gamma_y * p[C.LKYC] * lmuy
     if mf52:
         shy = (p[C.PHY1] + p[C.PHY2] * dfz) * p[C.LHY] + p[C.PHY3] * gamma_y * p[C.LKYC]
@@ -258,7 +272,7 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     dvyk = muy * fz * (p[C.RVY1] + p[C.RVY2] * dfz + p[C.RVY3] * gamma_s) * _cos_atan(p[C.RVY4] * alpha_s)
     svyk = 0.0
     if dvyk != 0.0 and kappa != 0.0:
-        svyk = dvyk * math.sin(p[C.RVY5] * math.atan(p[C.RVY6] * kappa)) * p[C.LVYKA] * smooth
+        svyk = dvyk * vm.sin(p[C.RVY5] * vm.atan(p[C.RVY6] * kappa)) * p[C.LVYKA] * smooth
     shyk = p[C.RHY1] + p[C.RHY2] * dfz
     eyk = min(p[C.REY1] + p[C.REY2] * dfz, 1.0)
     byk = (p[C.RBY1] + p[C.RBY4] * gamma_s**2) * _cos_atan(p[C.RBY2] * (alpha_s - p[C.RBY3])) * p[C.LYKA]
@@ -277,7 +291,7 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     dt = (p[C.QDZ1] + p[C.QDZ2] * dfz) * (1.0 - p[C.PPZ1] * dpi) * (1.0 + p[C.QDZ3] * gamma + p[C.QDZ4] * gamma**2)
     dt *= fz_low * (r0 / fz0p) * p[C.LTR]
     et = (p[C.QEZ1] + p[C.QEZ2] * dfz + p[C.QEZ3] * dfz**2) * (
-        1.0 + (p[C.QEZ4] + p[C.QEZ5] * gamma_z) * (2.0 / math.pi) * math.atan(bt * ct * alpha_t)
+        1.0 + (p[C.QEZ4] + p[C.QEZ5] * gamma_z) * (2.0 / math.pi) * vm.atan(bt * ct * alpha_t)
     )
     et = min(et, 1.0)
     br = p[C.QBZ9] * p[C.LKY] / lmuy + p[C.QBZ10] * by * cy
@@ -285,10 +299,10 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     dr += ((p[C.QDZ8] + p[C.QDZ9] * dfz) * (1.0 + p[C.PPZ2] * dpi) + (p[C.QDZ10] + p[C.QDZ11] * dfz) * abs(gamma_z)) * (
         gamma_z * p[C.LKZC]
     )
-    dr *= fz_low * r0 * lmuy * sign_vx * math.cos(alpha_s)
+    dr *= fz_low * r0 * lmuy * sign_vx * vm.cos(alpha_s)
     slip_ratio = (kxk / kya_p) ** 2 * kappa**2
-    alpha_r_eq = math.atan(math.sqrt(math.tan(alpha_r) ** 2 + slip_ratio)) * _sign(alpha_r)
-    alpha_t_eq = math.atan(math.sqrt(math.tan(alpha_t) ** 2 + slip_ratio)) * _sign(alpha_t)
+    alpha_r_eq = vm.atan(math.sqrt(vm.tan(alpha_r) ** 2 + slip_ratio)) * _sign(alpha_r)
+    alpha_t_eq = vm.atan(math.sqrt(vm.tan(alpha_t) ** 2 + slip_ratio)) * _sign(alpha_t)
     arm = r0 * (p[C.SSZ1] + p[C.SSZ2] * fy / fz0 + (p[C.SSZ3] + p[C.SSZ4] * dfz) * gamma) * p[C.LS]
     residual = dr * _cos_atan(br * alpha_r_eq) * smooth
     trail = dt * _weight(bt, ct, et, alpha_t_eq) * cos_alpha_p * p[C.LFZO] * smooth
@@ -298,7 +312,7 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
         mz = -trail * gyk * fy0 + residual + arm * fx
     else:  # Fy' = Gyk Fy0(gamma = 0)
         kya_0 = p[C.PKY1] * fz0p * pressure_ky * p[C.LKY]
-        kya_0 *= math.sin(p[C.PKY4] * math.atan((fz / fz0p) / (p[C.PKY2] * (1.0 + p[C.PPY2] * dpi))))
+        kya_0 *= vm.sin(p[C.PKY4] * vm.atan((fz / fz0p) / (p[C.PKY2] * (1.0 + p[C.PPY2] * dpi))))
         alpha_y0 = alpha_s + (p[C.PHY1] + p[C.PHY2] * dfz) * p[C.LHY]
         dy_0 = muy_0 * fz
         ey_0 = min((p[C.PEY1] + p[C.PEY2] * dfz) * (1.0 - p[C.PEY3] * _sign(alpha_y0)) * p[C.LEY], 1.0)
@@ -313,11 +327,11 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
     if p[C.QSX4] != 0.0:
         mx_terms += (
             p[C.QSX4]
-            * math.cos(p[C.QSX5] * math.atan((p[C.QSX6] * fz_mx / fz0) ** 2))
-            * math.sin(p[C.QSX7] * gamma + p[C.QSX8] * math.atan(p[C.QSX9] * fy / fz0))
+            * vm.cos(p[C.QSX5] * vm.atan((p[C.QSX6] * fz_mx / fz0) ** 2))
+            * vm.sin(p[C.QSX7] * gamma + p[C.QSX8] * vm.atan(p[C.QSX9] * fy / fz0))
         )
     if p[C.QSX10] != 0.0 and gamma != 0.0:
-        mx_terms += p[C.QSX10] * math.atan(p[C.QSX11] * fz_mx / fz0) * gamma
+        mx_terms += p[C.QSX10] * vm.atan(p[C.QSX11] * fz_mx / fz0) * gamma
     mx = r0 * fz_mx * p[C.LMX] * mx_terms
     mx += r0 * p[C.LMX] * (fy * (p[C.QSX13] + p[C.QSX14] * abs(gamma)) - fz_mx * p[C.QSX12] * gamma * abs(gamma))
 
@@ -328,9 +342,9 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
         my = -r0 * fz_my * p[C.LMY] * speed_terms
     else:
         my = -r0 * fz0 * p[C.LMY] * (speed_terms + (p[C.QSY5] + p[C.QSY6] * fz_my / fz0) * gamma**2)
-        my *= (fz_my / fz0) ** p[C.QSY7]
+        my *= vm.power(fz_my / fz0, p[C.QSY7])
         if press != p[C.NOMPRES]:
-            my *= (press / p[C.NOMPRES]) ** p[C.QSY8]
+            my *= vm.power(press / p[C.NOMPRES], p[C.QSY8])
     if vx == 0.0:
         my = 0.0
     else:
@@ -339,63 +353,118 @@ def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
         high = vxlow / abs(vx) - 1.0
         low = -1.0 - vxlow - high
         if low <= raw_kappa <= high:
-            my *= math.sin(0.5 * math.pi * (raw_kappa + 1.0) / (high + 1.0))
+            my *= vm.sin(0.5 * math.pi * (raw_kappa + 1.0) / (high + 1.0))
         elif raw_kappa < low:
             my = -my
 
-    # --- vertical model, contact patch, relaxation lengths -----------------------------------------------------
-    rl = re = rho = half_length = half_width = sigma_x = sigma_y = 0.0
-    if full:
-        cz = p[C.VERTICAL_STIFFNESS] * (1.0 + p[C.PFZ1] * dpi)
-        load_term = (fz0 / cz) * (p[C.DREFF] * math.atan(p[C.BREFF] * raw_fz / fz0) + p[C.FREFF] * raw_fz / fz0)
-        if omega != 0.0:
+    return (
+        fx, mirror * fy, mirror * mz, mirror * mx, my, trail, mirror * residual, kxk, kya, mux, muy, clipped,
+    )  # fmt: skip
+
+
+@njit(**JIT)
+def _vertical(p, fz, kappa, alpha, gamma, vx, pressure, omega, fx, fy, kxk, kya):
+    """Loaded and effective rolling radius, deflection, contact patch and relaxation lengths [m], and the spin.
+
+    ``fx``, ``fy``, ``kxk``, ``kya`` are :func:`mf_forces`' outputs at the same point. Returns ``(loaded_radius,
+    effective_radius, deflection, contact_half_length, contact_half_width, relaxation_x, relaxation_y, omega)``.
+    """
+    fz, kappa, alpha, tan_alpha, gamma, press, smooth, clipped, raw_fz, raw_kappa, fz_low = _inputs(
+        p, fz, kappa, alpha, gamma, vx, pressure
+    )
+    fy *= p[C.MIRROR]
+    version = p[C.VERSION]
+    mf52 = version == 52.0
+    r0, fz0, v0 = p[C.UNLOADED_RADIUS], p[C.FNOMIN], p[C.LONGVL]
+    fz0p = p[C.LFZO] * fz0
+    dfz = (fz - fz0p) / fz0p
+    dpi = (press - p[C.NOMPRES]) / p[C.NOMPRES]
+    cz = p[C.VERTICAL_STIFFNESS] * (1.0 + p[C.PFZ1] * dpi)
+    load_term = (fz0 / cz) * (p[C.DREFF] * math.atan(p[C.BREFF] * raw_fz / fz0) + p[C.FREFF] * raw_fz / fz0)
+    if omega != 0.0:
+        romega = r0 * (p[C.Q_RE0] + p[C.Q_V1] * (omega * r0 / v0) ** 2)
+        re = romega - load_term
+    else:
+        re = 0.965 * r0
+        romega = r0 * p[C.Q_RE0]
+        for _ in range(30):
+            previous = re
+            omega = vx * (1.0 + raw_kappa) / re
             romega = r0 * (p[C.Q_RE0] + p[C.Q_V1] * (omega * r0 / v0) ** 2)
             re = romega - load_term
-        else:
-            re = 0.965 * r0
-            romega = r0 * p[C.Q_RE0]
-            for _ in range(30):
-                previous = re
-                omega = vx * (1.0 + raw_kappa) / re
-                romega = r0 * (p[C.Q_RE0] + p[C.Q_V1] * (omega * r0 / v0) ** 2)
-                re = romega - load_term
-                if abs(re - previous) < 1e-9:
-                    break
-        rho, rl = _loaded_radius(p, raw_fz, fz_low, gamma, omega, romega, dpi, fx, fy, version)
-        bottom = p[C.RIM_RADIUS] + p[C.BOTTOM_OFFST]
-        fz_patch = (r0 - bottom) * cz if r0 - raw_fz / cz < bottom else raw_fz
-        if mf52:
-            q_a1, q_a2 = p[C.Q_A1], p[C.Q_A2]
-            if q_a1 == 0.0 and q_a2 == 0.0:
-                y = math.log10(r0 * p[C.VERTICAL_STIFFNESS] / fz0)
-                q_a1 = -0.0388 * y**3 + 0.2509 * y**2 - 0.6283 * y + 0.6279
-                q_a2 = 1.693 * q_a1**2
-            half_length = r0 * (q_a2 * fz_patch / fz0 + q_a1 * math.sqrt(fz_patch / fz0))
-            half_width = p[C.WIDTH] / 2.0
-        else:
-            n = fz_patch / (cz * r0)
-            half_length = r0 * (p[C.Q_RA2] * n + p[C.Q_RA1] * math.sqrt(n))
-            half_width = p[C.WIDTH] * (p[C.Q_RB2] * n + p[C.Q_RB1] * n ** (1.0 / 3.0))
-        if mf52:
-            sigma_x = (p[C.PTX1] + p[C.PTX2] * dfz) * math.exp(-p[C.PTX3] * dfz) * p[C.LSGKP] * r0 * fz / fz0
-            sigma_y = p[C.PTY1] * math.sin(2.0 * math.atan(fz / (p[C.PTY2] * fz0p))) * (1.0 - p[C.PKY3] * abs(gamma))
-            sigma_y *= r0 * p[C.LFZO] * p[C.LSGAL]
-        else:
-            stiffness_x = p[C.LONGITUDINAL_STIFFNESS] * (1.0 + p[C.PCFX1] * dfz + p[C.PCFX2] * dfz**2)
-            stiffness_y = p[C.LATERAL_STIFFNESS] * (1.0 + p[C.PCFY1] * dfz + p[C.PCFY2] * dfz**2)
-            sigma_x = abs(kxk / (stiffness_x * (1.0 + p[C.PCFX3] * dpi)))
-            sigma_y = abs(kya / (stiffness_y * (1.0 + p[C.PCFY3] * dpi)))
+            if abs(re - previous) < 1e-9:
+                break
+    rho, rl = _loaded_radius(p, raw_fz, fz_low, gamma, omega, romega, dpi, fx, fy, version)
+    bottom = p[C.RIM_RADIUS] + p[C.BOTTOM_OFFST]
+    fz_patch = (r0 - bottom) * cz if r0 - raw_fz / cz < bottom else raw_fz
+    if mf52:
+        q_a1, q_a2 = p[C.Q_A1], p[C.Q_A2]
+        if q_a1 == 0.0 and q_a2 == 0.0:
+            y = math.log10(r0 * p[C.VERTICAL_STIFFNESS] / fz0)
+            q_a1 = -0.0388 * y**3 + 0.2509 * y**2 - 0.6283 * y + 0.6279
+            q_a2 = 1.693 * q_a1**2
+        half_length = r0 * (q_a2 * fz_patch / fz0 + q_a1 * math.sqrt(fz_patch / fz0))
+        half_width = p[C.WIDTH] / 2.0
+    else:
+        n = fz_patch / (cz * r0)
+        half_length = r0 * (p[C.Q_RA2] * n + p[C.Q_RA1] * math.sqrt(n))
+        half_width = p[C.WIDTH] * (p[C.Q_RB2] * n + p[C.Q_RB1] * n ** (1.0 / 3.0))
+    if mf52:
+        sigma_x = (p[C.PTX1] + p[C.PTX2] * dfz) * math.exp(-p[C.PTX3] * dfz) * p[C.LSGKP] * r0 * fz / fz0
+        sigma_y = p[C.PTY1] * math.sin(2.0 * math.atan(fz / (p[C.PTY2] * fz0p))) * (1.0 - p[C.PKY3] * abs(gamma))
+        sigma_y *= r0 * p[C.LFZO] * p[C.LSGAL]
+    else:
+        stiffness_x = p[C.LONGITUDINAL_STIFFNESS] * (1.0 + p[C.PCFX1] * dfz + p[C.PCFX2] * dfz**2)
+        stiffness_y = p[C.LATERAL_STIFFNESS] * (1.0 + p[C.PCFY1] * dfz + p[C.PCFY2] * dfz**2)
+        sigma_x = abs(kxk / (stiffness_x * (1.0 + p[C.PCFX3] * dpi)))
+        sigma_y = abs(kya / (stiffness_y * (1.0 + p[C.PCFY3] * dpi)))
+    return rl, re, rho, half_length, half_width, sigma_x, sigma_y, omega
 
+
+@njit(**JIT)
+def mf_point(p, fz, kappa, alpha, gamma, vx, pressure, omega, full):
+    """Evaluate the Magic Formula at one operating point; see the module docstring for inputs and units.
+
+    ``full`` False skips the vertical model, contact patch and relaxation lengths (their outputs are 0).
+    Returns a tuple of :data:`N_OUT` floats indexed by :class:`Out` (forces [N], moments [N m], lengths [m],
+    stiffnesses [N] and [N/rad] in ISO-W signs, friction [-], spin [rad/s], clip bits).
+    """
+    fx, fy, mz, mx, my, trail, residual, kxk, kya, mux, muy, clipped = mf_forces(
+        p, fz, kappa, alpha, gamma, vx, pressure
+    )
+    rl = re = rho = half_length = half_width = sigma_x = sigma_y = 0.0
+    if full:
+        rl, re, rho, half_length, half_width, sigma_x, sigma_y, omega = _vertical(
+            p, fz, kappa, alpha, gamma, vx, pressure, omega, fx, fy, kxk, kya
+        )
     return (
-        fx, mirror * fy, mirror * mz, mirror * mx, my, trail, mirror * residual, rl, re, rho, half_length,
-        half_width, kxk, kya, mux, muy, sigma_x, sigma_y, omega, clipped,
+        fx, fy, mz, mx, my, trail, residual, rl, re, rho, half_length, half_width, kxk, kya, mux, muy,
+        sigma_x, sigma_y, omega, clipped,
     )  # fmt: skip
 
 
 @njit(parallel=True, **JIT)
 def mf_batch(p, fz, kappa, alpha, gamma, vx, pressure, omega, full, out):
-    """:func:`mf_point` over 1-D arrays of equal length, in parallel; writes rows of ``out`` (n x N_OUT)."""
-    for i in prange(fz.shape[0]):
-        values = mf_point(p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], pressure[i], omega[i], full)
-        for k in range(N_OUT):
-            out[i, k] = values[k]
+    """:func:`mf_point` over 1-D arrays of equal length into ``out`` (N_OUT x n, a row per :class:`Out` field).
+
+    The points run in parallel, and the forces compile to SIMD code: the structure-of-arrays layout, the
+    branch-free :mod:`vdyn.vector_math` functions and a parallel loop (whose arrays numba marks as not aliased)
+    let LLVM vectorise the loop. The vertical model (iterative) follows in a second loop.
+    """
+    n = fz.shape[0]
+    for i in prange(n):
+        fx, fy, mz, mx, my, trail, residual, kxk, kya, mux, muy, clipped = mf_forces(
+            p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], pressure[i]
+        )
+        out[Out.FX, i], out[Out.FY, i], out[Out.MZ, i], out[Out.MX, i], out[Out.MY, i] = fx, fy, mz, mx, my
+        out[Out.TRAIL, i], out[Out.RESIDUAL_TORQUE, i], out[Out.CLIPPED, i] = trail, residual, clipped
+        out[Out.SLIP_STIFFNESS, i], out[Out.CORNERING_STIFFNESS, i] = kxk, kya
+        out[Out.MU_X, i], out[Out.MU_Y, i], out[Out.OMEGA, i] = mux, muy, omega[i]
+    for i in prange(n if full else 0):
+        values = _vertical(
+            p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], pressure[i], omega[i], out[Out.FX, i], out[Out.FY, i],
+            out[Out.SLIP_STIFFNESS, i], out[Out.CORNERING_STIFFNESS, i],
+        )  # fmt: skip
+        out[Out.LOADED_RADIUS, i], out[Out.EFFECTIVE_RADIUS, i], out[Out.DEFLECTION, i] = values[:3]
+        out[Out.CONTACT_HALF_LENGTH, i], out[Out.CONTACT_HALF_WIDTH, i] = values[3], values[4]
+        out[Out.RELAXATION_X, i], out[Out.RELAXATION_Y, i], out[Out.OMEGA, i] = values[5:]

@@ -157,21 +157,21 @@ class MagicFormulaTire(TireModel):
         )
         shape = arrays[0].shape
         flat = [np.ascontiguousarray(array.ravel()) for array in arrays]
-        out = np.empty((flat[0].size, N_OUT))
+        out = np.empty((N_OUT, flat[0].size))
         mf_batch(self.vector, *flat, bool(full), out)
-        columns = {name: out[:, index].reshape(shape) for name, index in _OUTPUT_FIELDS.items()}
+        columns = {name: out[index].reshape(shape) for name, index in _OUTPUT_FIELDS.items()}
         if not full:
             for name in ("loaded_radius", "effective_radius", "contact_half_length", "contact_half_width"):
                 columns[name] = None
             columns["relaxation_length_x"] = columns["relaxation_length_y"] = None
-        bits = out[:, Out.CLIPPED].astype(np.int64)
+        bits = out[Out.CLIPPED].astype(np.int64)
         clipped = {name: int(np.count_nonzero(bits & bit)) for name, bit in CLIP_BITS.items()}
         return TireOutput(
-            fx=out[:, Out.FX].reshape(shape),
-            fy=out[:, Out.FY].reshape(shape),
-            mz=out[:, Out.MZ].reshape(shape),
-            mx=out[:, Out.MX].reshape(shape),
-            my=out[:, Out.MY].reshape(shape),
+            fx=out[Out.FX].reshape(shape),
+            fy=out[Out.FY].reshape(shape),
+            mz=out[Out.MZ].reshape(shape),
+            mx=out[Out.MX].reshape(shape),
+            my=out[Out.MY].reshape(shape),
             clipped={name: count for name, count in clipped.items() if count},
             **columns,
         )
