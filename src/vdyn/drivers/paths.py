@@ -42,6 +42,19 @@ class Polyline:
         station = self.station[i] + u[i] * math.sqrt(self.length_sq[i])
         return station, offset, heading
 
+    def offsets(self, x, y):
+        """Signed distances [m] of the points ``(x, y)`` (arrays) from the path, positive to its left; NaN for
+        points before its start or beyond its end."""
+        x, y = np.asarray(x, dtype=float)[:, None], np.asarray(y, dtype=float)[:, None]
+        along = ((x - self.x[:-1]) * self.dx + (y - self.y[:-1]) * self.dy) / self.length_sq
+        u = np.clip(along, 0.0, 1.0)
+        ex, ey = x - (self.x[:-1] + u * self.dx), y - (self.y[:-1] + u * self.dy)
+        i = np.argmin(ex**2 + ey**2, axis=1)
+        rows = np.arange(len(i))
+        side = np.sign(self.dx[i] * ey[rows, i] - self.dy[i] * ex[rows, i])
+        beyond = ((i == 0) & (along[rows, i] < 0.0)) | ((i == len(self.dx) - 1) & (along[rows, i] > 1.0))
+        return np.where(beyond, np.nan, side * np.hypot(ex[rows, i], ey[rows, i]))
+
     def lateral_at(self, x):
         """The path's ``y`` at ground ``x`` [m] (for paths that run along x)."""
         return np.interp(x, self.x, self.y)

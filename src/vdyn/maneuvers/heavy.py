@@ -12,6 +12,7 @@ from vdyn.errors import SimulationError
 from vdyn.maneuvers.base import Maneuver, Option
 from vdyn.maneuvers.transient import amplitude_for, scaled_to
 from vdyn.maneuvers.turn import circle_run
+from vdyn.params.static import body, unit_extent
 from vdyn.sim import simulate
 from vdyn.sim.assembly import has_roll_data
 from vdyn.units import DEG, KPH, G
@@ -23,16 +24,30 @@ def _rear_unit(vehicle):
 
 
 def _axle_paths(vehicle, result):
-    """Ground paths ``(x, y)`` [m] of the lead unit's foremost axle centre and of the rearmost unit's rearmost
-    axle centre."""
-    lead, rear = vehicle.units[0], vehicle.units[-1]
-    suffix = _rear_unit(vehicle)
-    front_x = max(axle.x for axle in lead.axles)
-    rear_x = min(axle.x for axle in rear.axles)
-    yaw, yaw_rear = result["yaw"], result[f"yaw{suffix}"]
-    front = (result["x"] + front_x * np.cos(yaw), result["y"] + front_x * np.sin(yaw))
-    back = (result[f"x{suffix}"] + rear_x * np.cos(yaw_rear), result[f"y{suffix}"] + rear_x * np.sin(yaw_rear))
-    return front, back
+    """Ground paths ``(x, y)`` [m] over time of the lead unit's foremost axle centre and of the rearmost unit's
+    rearmost axle centre."""
+    front_x = max(axle.x for axle in vehicle.units[0].axles)
+    rear_x = min(axle.x for axle in vehicle.units[-1].axles)
+    return _ground_point(result, "", front_x), _ground_point(result, _rear_unit(vehicle), rear_x)
+
+
+def _ground_point(result, suffix, x, lateral=0.0):
+    """Ground position ``(x, y)`` [m] over time of the point ``x`` ahead of and ``lateral`` left of the CG of the
+    unit whose channels end in ``suffix``."""
+    yaw = result[f"yaw{suffix}"]
+    c, s = np.cos(yaw), np.sin(yaw)
+    return result[f"x{suffix}"] + x * c - lateral * s, result[f"y{suffix}"] + x * s + lateral * c
+
+
+#: Spacing of the points kept of a ground path for the offtracking measures [m].
+PATH_SPACING = 0.1
+
+
+def _thinned(x, y):
+    """The points of a ground path :data:`PATH_SPACING` apart along it."""
+    travelled = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])
+    _, keep = np.unique(np.floor(travelled / PATH_SPACING), return_index=True)
+    return x[keep], y[keep]
 
 
 class StaticRolloverThreshold(Maneuver):
@@ -133,13 +148,16 @@ class RearwardAmplification(Maneuver):
 
 class LowSpeedOfftracking(Maneuver):
     """Low-speed 90 degree turn: the steer axle's centre follows an arc of ``radius`` (PBS: 12.5 m to the outer
-    steer wheel, here to the axle centre less half its track) between straights at walking speed; offtracking
-    is the largest distance of the rearmost axle's path inside the steer axle's path, and the swept path width
-    the largest lateral band they span together (axle centres plus half the widest track)."""
+    steer wheel, here to the axle centre less half its track) between straights at walking speed. Offtracking
+    is the largest distance of the rearmost axle centre's path inside the steer axle centre's path; the swept
+    path width the largest distance inside the path of the lead unit's outer front corner of any unit's inner
+    side at its axles (body width: ``width``, default the widest track plus a tire). Both are measured to the
+    nearest point of the path, so radially on the arc, over the whole run (long combinations cut in most after
+    the steer axle has left the arc)."""
 
     name = "low-speed-offtracking"
     title = "Low-speed offtracking and swept path (90 degree turn)"
-    standard = "NTC PBS low-speed swept path (90 deg turn, 12.5 m outer steer-wheel radius)"
+    standard = "NTC PBS low-speed swept path (90 deg turn, 12.5 m outer steer-wheel radius); SAE J695 offtracking"
     default_speed = 5.0 * KPH
     options = (
         Option("radius", 12.5, "m", "outer steer-wheel radius of the turn"),
@@ -162,15 +180,17 @@ class LowSpeedOfftracking(Maneuver):
         distance = 2 * length + 20.0 + radius * math.pi / 2
         result = simulate(vehicle, model=model, speed=speed, controller=driver, duration=distance / speed, dt=o["dt"])
         progress(1, 1)
-        (fx, fy), (rx, ry) = _axle_paths(vehicle, result)
-        centre = np.array([path.x[len(approach) - 1], radius])  # the arc's centre in the ground frame
-        inner = np.hypot(rx - centre[0], ry - centre[1])
-        outer = np.hypot(fx - centre[0], fy - centre[1])
-        in_turn = (fx >= centre[0]) & (fy <= centre[1] + 0.5 * radius)
-        offtracking = float(np.max(radius - inner[in_turn])) if np.any(in_turn) else 0.0
-        half_track = max(axle.track or 2.0 for unit in vehicle.units for axle in unit.axles) / 2
-        swept = float(np.max(outer[in_turn]) - np.min(inner[in_turn]) + 2 * half_track) if np.any(in_turn) else 0.0
-        metrics = {"low_speed_offtracking": offtracking, "swept_path_width": swept, "turn_radius_axle": radius,
+        front, rear = (_thinned(*points) for points in _axle_paths(vehicle, result))
+        outer = Polyline(*_thinned(*_ground_point(result, "", unit_extent(vehicle, 0)[0], -body(lead).width / 2)))
+        offtracking = float(np.nanmax(Polyline(*front).offsets(*rear)))
+        swept = 0.0
+        for k, unit in enumerate(vehicle.units):
+            suffix = f"_{k + 1}" if vehicle.is_combination and k else ""
+            for axle in unit.axles:
+                inner = _thinned(*_ground_point(result, suffix, axle.x, body(unit).width / 2))
+                swept = max(swept, float(np.nanmax(outer.offsets(*inner))))
+        metrics = {"low_speed_offtracking": max(offtracking, 0.0), "swept_path_width": swept,
+                   "turn_radius_axle": radius,
                    "max_articulation_deg": max((float(np.max(np.abs(result[f"articulation_{j}"]))) / DEG
                                                 for j in range(1, len(vehicle.units))), default=0.0)}  # fmt: skip
         return {"turn": result}, metrics, ["the steer axle's centre is driven by a Stanley path follower"]
