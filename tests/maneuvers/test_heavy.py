@@ -13,32 +13,56 @@ from vdyn.params import load_vehicle, vehicle_from_dict
 from vdyn.units import KPH, G
 
 
-def rigid_truck(roll_stiffness_per_load):
-    """The bundled rigid truck with equal tracks, no unsprung mass, equal roll centres and roll stiffness in
-    proportion to the static axle loads, so that every axle lifts at the same lateral acceleration."""
+def rigid_truck(roll_stiffness_per_load, shift_per_g=0.0):
+    """The bundled rigid truck with equal tracks, no unsprung mass, equal roll centres, and roll stiffness and
+    lateral stiffness in proportion to the static axle loads, so that every axle lifts at the same lateral
+    acceleration; ``shift_per_g`` [m] is the body's lateral shift over the contact patches at 1 g."""
     data = load_vehicle("rigid_truck_6x4").model_dump(exclude_none=True)
     loads = (87.92e3, 83.53e3, 83.53e3)  # N, the static loads (vdyn check rigid_truck_6x4)
     for axle, load in zip(data["units"][0]["axles"], loads, strict=True):
         axle |= {"track": 1.9, "unsprung_mass": 0.0, "roll_centre_height": 0.6,
                  "roll_stiffness": roll_stiffness_per_load * load}  # fmt: skip
+        axle.pop("lateral_stiffness", None)
+        if shift_per_g:
+            axle["lateral_stiffness"] = load / shift_per_g
     return vehicle_from_dict(data)
 
 
-@pytest.mark.parametrize("stiffness", [2000.0, 5.0])  # N m/rad per N of axle load: near rigid, and compliant
-def test_static_rollover_threshold_follows_the_quasi_static_formula(stiffness):
-    vehicle = rigid_truck(stiffness)
+@pytest.mark.parametrize(
+    ("stiffness", "shift"), [(2000.0, 0.0), (5.0, 0.0), (2000.0, 0.06)]
+)  # roll stiffness per axle load [N m/rad per N]: near rigid, compliant; lateral shift at 1 g [m]
+def test_static_rollover_threshold_follows_the_quasi_static_formula(stiffness, shift):
+    vehicle = rigid_truck(stiffness, shift)
     unit = vehicle.units[0]
     result = maneuvers.run("static-rollover-threshold", vehicle, steer_rate=0.25)
     track, height, mass = 1.9, unit.cg_height, unit.mass
     arm = height - 0.6
     roll_stiffness = stiffness * sum((87.92e3, 83.53e3, 83.53e3))
     gradient = mass * arm / (roll_stiffness - mass * G * arm)  # roll per lateral acceleration [rad/(m/s^2)]
-    # lift when the restoring moment m g t/2 meets m h a_y plus the roll shift m g h' phi of the CG
-    expected = (track / (2 * height)) / (1 + G * arm * gradient / height)
+    # lift when the restoring moment m g t/2 meets m h a_y plus the roll shift m g h' phi of the CG and the
+    # lateral shift m g (shift a_y / g) of the body over the contact patches (Winkler 2000)
+    expected = (track / 2) / (height + G * arm * gradient + shift)
     # a ramp steer also shifts load rearwards by m h (-v_y r) in the side-slipping turn: within 2.5 %
     assert result.metrics["static_rollover_threshold_g"] == pytest.approx(expected, rel=0.025)
-    if stiffness > 1e3:
+    if stiffness > 1e3 and not shift:
         assert result.metrics["static_rollover_threshold_g"] == pytest.approx(track / (2 * height), rel=0.025)
+    if shift:  # 6 cm of lateral shift at 1 g lowers the threshold by about shift / h
+        rigid = maneuvers.run("static-rollover-threshold", rigid_truck(stiffness), steer_rate=0.25).metrics
+        ratio = result.metrics["static_rollover_threshold_g"] / rigid["static_rollover_threshold_g"]
+        assert ratio == pytest.approx(height / (height + shift), rel=0.01)
+
+
+def test_suspension_lateral_stiffness_combines_links_and_tires_in_series():
+    axle = {"x": 0.0, "cornering_stiffness": 1e5, "track": 1.8, "tires_per_side": 2,
+            "suspension": {"spring_rate": 3e5, "spring_spacing": 1.0, "lateral_stiffness": 4e6,
+                           "tire_lateral_stiffness": 5e5}}  # fmt: skip
+    data = {"name": "t", "units": [{"name": "u", "mass": 9000, "yaw_inertia": 3e4, "cg_height": 1.2,
+                                    "axles": [{**axle, "x": 2.0, "steer": 1.0}, {**axle, "x": -2.0}]}]}  # fmt: skip
+    vehicle = vehicle_from_dict(data)
+    assert vehicle.units[0].axles[0].lateral_stiffness == pytest.approx(1 / (1 / 4e6 + 1 / (4 * 5e5)))
+    data["units"][0]["axles"][1]["lateral_stiffness"] = 1e6  # contradicts the suspension
+    with pytest.raises(Exception, match="lateral_stiffness 1e\\+06 N/m contradicts"):
+        vehicle_from_dict(data)
 
 
 def test_rearward_amplification_of_single_units_and_combinations():

@@ -16,7 +16,7 @@ from vdyn.params.tires import TireSpec
 class Suspension(Schema):
     """An axle's suspension in the quantities a supplier measures; it gives the axle's roll stiffness and damping
     (springs and tires in series: ``K = K_s K_t / (K_s + K_t)``, ``K_s = k_s s^2 / 2 + K_aux``, ``K_t = k_t
-    sum(y_tire^2)``; ``C = c s_d^2 / 2``).
+    sum(y_tire^2)``; ``C = c s_d^2 / 2``) and its lateral stiffness (suspension and tires in series).
 
     Attributes
     ----------
@@ -34,6 +34,11 @@ class Suspension(Schema):
         Damping of one side's damper [N s/m]; default 0.
     damper_spacing : float, optional
         Lateral distance between the dampers [m]; default the spring spacing.
+    lateral_stiffness : float, optional
+        Lateral stiffness of the suspension between axle and frame (links, bushings, leaf springs) [N/m];
+        default rigid.
+    tire_lateral_stiffness : float, optional
+        Lateral stiffness of one tire at its contact patch [N/m]; default rigid.
     """
 
     spring_rate: Positive
@@ -43,6 +48,13 @@ class Suspension(Schema):
     dual_spacing: Annotated[float, Field(gt=0.0, le=1.0)] = 0.35
     damping_rate: Annotated[float, Field(ge=0.0)] = 0.0
     damper_spacing: Annotated[float, Field(gt=0.0, le=5.0)] | None = None
+    lateral_stiffness: Positive | None = None
+    tire_lateral_stiffness: Positive | None = None
+
+    def lateral_compliance(self, tires):
+        """Lateral compliance of the axle [m/N], suspension and its ``tires`` in series; 0 when both are rigid."""
+        compliance = 1 / self.lateral_stiffness if self.lateral_stiffness else 0.0
+        return compliance + (1 / (tires * self.tire_lateral_stiffness) if self.tire_lateral_stiffness else 0.0)
 
     def roll_stiffness(self, track, tires_per_side):
         """Roll stiffness of the axle [N m/rad] on the given track [m]."""
@@ -114,9 +126,13 @@ class Axle(Schema):
         Default rigid.
     mechanical_trail : float, optional
         Caster trail, contact centre behind the steering axis [m]; default 0.
+    lateral_stiffness : float, optional
+        Lateral stiffness of the whole axle, suspension and tires in series: lateral force per lateral shift of
+        the body over the contact patches [N/m]. The shift moves the body's weight towards the outer wheels
+        (load transfer, a lower rollover threshold). Default rigid.
     suspension : Suspension, optional
-        Springs, dampers and tire stiffness, from which ``roll_stiffness`` and ``roll_damping`` follow (give one
-        or the other).
+        Springs, dampers and tire stiffness, from which ``roll_stiffness``, ``roll_damping`` and
+        ``lateral_stiffness`` follow (give one or the other).
     """
 
     x: Position
@@ -139,6 +155,7 @@ class Axle(Schema):
     ackermann: Annotated[float, Field(ge=0.0, le=1.5)] = 0.0
     steering_stiffness: Positive | None = None
     mechanical_trail: Annotated[float, Field(ge=-0.2, le=0.3)] = 0.0
+    lateral_stiffness: Positive | None = None
     suspension: Suspension | None = None
 
     @model_validator(mode="after")
@@ -154,7 +171,15 @@ class Axle(Schema):
             raise ValueError(f"roll_stiffness {self.roll_stiffness:g} N m/rad contradicts the suspension's "
                              f"{derived:g}: give one or the other")  # fmt: skip
         damping = self.roll_damping or self.suspension.roll_damping()
-        return self.model_copy(update={"roll_stiffness": derived, "roll_damping": damping})
+        update = {"roll_stiffness": derived, "roll_damping": damping}
+        compliance = self.suspension.lateral_compliance(2 * self.tires_per_side)
+        if compliance:
+            lateral = 1 / compliance
+            if self.lateral_stiffness is not None and abs(self.lateral_stiffness - lateral) > 1e-9 * lateral:
+                raise ValueError(f"lateral_stiffness {self.lateral_stiffness:g} N/m contradicts the suspension's "
+                                 f"{lateral:g}: give one or the other")  # fmt: skip
+            update["lateral_stiffness"] = lateral
+        return self.model_copy(update=update)
 
     @property
     def tire_count(self) -> int:

@@ -166,7 +166,8 @@ def _unsprung_height(axle, where):
 def sprung_mass(unit, loads, where, roll=True):
     """Sprung mass [kg] of a unit, its CG height above the roll axis ``h'`` [m], the axles' shares of the static
     load, and per axle the geometric and unsprung lateral transfer ``m_s,i h_rc,i + m_u,i h_u,i`` [kg m] (the
-    axle's share of the sprung mass through its roll centre, its unsprung mass at the wheel centre). With
+    axle's share of the sprung mass through its roll centre, its unsprung mass at the wheel centre) plus the
+    shift of a laterally compliant axle (:func:`lateral_shift`). With
     ``roll`` the suspensions must hold the sprung mass upright."""
     unsprung = [(axle.unsprung_mass, _unsprung_height(axle, f"{where}.axles[{i}]") if axle.unsprung_mass else 0.0)
                 for i, axle in enumerate(unit.axles)]  # fmt: skip
@@ -181,9 +182,17 @@ def sprung_mass(unit, loads, where, roll=True):
     if roll and stiffness <= mass * G * arm:
         raise ModelError(f"{where}: roll stiffness {stiffness:g} N m/rad does not hold the sprung mass "
                          f"({mass * G * arm:g} N m/rad needed at {arm:.3f} m above the roll axis)")  # fmt: skip
-    geometric = [share * mass * axle.roll_centre_height + m * h
-                 for share, axle, (m, h) in zip(shares, unit.axles, unsprung, strict=True)]  # fmt: skip
+    geometric = [share * mass * axle.roll_centre_height + m * h + lateral_shift(load / G - m, axle)
+                 for share, axle, (m, h), load in zip(shares, unit.axles, unsprung, loads, strict=True)]  # fmt: skip
     return mass, arm, shares, geometric
+
+
+def lateral_shift(sprung, axle):
+    """Load transfer per lateral acceleration from the axle's lateral compliance [kg m]: the mass ``sprung``
+    [kg] the axle's suspension carries (its static load less its unsprung mass; with a hitch on the unit, its
+    share of the hitch load too) shifts sideways over the contact patches by ``sprung a_y / k_lat``, moving its
+    weight ``sprung g`` by that much (Winkler, *Rollover of Heavy Commercial Vehicles*, SAE RR-004, 2000)."""
+    return sprung**2 * G / axle.lateral_stiffness if axle.lateral_stiffness else 0.0
 
 
 def two_track_arrays(vehicle: Vehicle, wheel_spin=False, relaxation=False, roll=True, lateral_transfer=True,

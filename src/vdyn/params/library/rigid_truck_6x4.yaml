@@ -3,7 +3,8 @@
 # tandem centre, 1.3 m tandem spread, 9 t front / 17 t tandem static loads at 26 t, yaw radius of gyration
 # 2.8 m; cornering stiffness about 190 kN/rad per steer tire and 100 kN/rad per drive tire (duals), the order
 # of magnitude of 315/80R22.5 and 295/80R22.5 tires at these loads; roll stiffness, roll centres and unsprung
-# masses typical of steel-sprung axles of the class. Not a specific product.
+# masses typical of steel-sprung axles of the class; lateral stiffness (springs, bushings and tires in series)
+# 1.5-2 MN/m per axle. Not a specific product.
 name: Rigid truck 6x4
 description: Three-axle rigid truck, front steer, tandem drive with dual tires
 source: illustrative values of the class (vdyn developers)
@@ -26,6 +27,7 @@ units:
         roll_stiffness: 600000    # N m/rad, leaf springs and tires in series
         roll_damping: 40000
         roll_centre_height: 0.55
+        lateral_stiffness: 1500000   # N/m, leaf springs, bushings and tires in series
       - name: drive 1
         x: -1.35
         cornering_stiffness: 400000   # 4 tires (duals)
@@ -36,6 +38,7 @@ units:
         roll_stiffness: 1200000
         roll_damping: 60000
         roll_centre_height: 0.75
+        lateral_stiffness: 2000000
       - name: drive 2
         x: -2.65
         cornering_stiffness: 400000
@@ -46,3 +49,4 @@ units:
         roll_stiffness: 1200000
         roll_damping: 60000
         roll_centre_height: 0.75
+        lateral_stiffness: 2000000

@@ -14,11 +14,14 @@ units:
     steering_ratio: 22
     axles:
       - {name: steer, x: 1.3, cornering_stiffness: 380000, steer: 1.0, track: 2.05, unsprung_mass: 700,
-         wheel_radius: 0.52, roll_stiffness: 400000, roll_damping: 20000, roll_centre_height: 0.55}
+         wheel_radius: 0.52, roll_stiffness: 400000, roll_damping: 20000, roll_centre_height: 0.55,
+         lateral_stiffness: 1500000}
       - {name: drive 1, x: -2.15, cornering_stiffness: 440000, track: 1.85, tires_per_side: 2, unsprung_mass: 1100,
-         wheel_radius: 0.5, roll_stiffness: 800000, roll_damping: 30000, roll_centre_height: 0.75}
+         wheel_radius: 0.5, roll_stiffness: 800000, roll_damping: 30000, roll_centre_height: 0.75,
+         lateral_stiffness: 2000000}
       - {name: drive 2, x: -3.45, cornering_stiffness: 440000, track: 1.85, tires_per_side: 2, unsprung_mass: 1100,
-         wheel_radius: 0.5, roll_stiffness: 800000, roll_damping: 30000, roll_centre_height: 0.75}
+         wheel_radius: 0.5, roll_stiffness: 800000, roll_damping: 30000, roll_centre_height: 0.75,
+         lateral_stiffness: 2000000}
   - name: semitrailer
     kind: semitrailer
     mass: 7000
@@ -27,11 +30,14 @@ units:
     roll_inertia: 9000      # kg m^2, empty semitrailer about its CG
     axles:
       - {name: trailer 1, x: -1.39, cornering_stiffness: 350000, track: 2.04, unsprung_mass: 700, wheel_radius: 0.5,
-         roll_stiffness: 700000, roll_damping: 30000, roll_centre_height: 0.6}
+         roll_stiffness: 700000, roll_damping: 30000, roll_centre_height: 0.6,
+         lateral_stiffness: 1800000}
       - {name: trailer 2, x: -2.7, cornering_stiffness: 350000, track: 2.04, unsprung_mass: 700, wheel_radius: 0.5,
-         roll_stiffness: 700000, roll_damping: 30000, roll_centre_height: 0.6}
+         roll_stiffness: 700000, roll_damping: 30000, roll_centre_height: 0.6,
+         lateral_stiffness: 1800000}
       - {name: trailer 3, x: -4.01, cornering_stiffness: 350000, track: 2.04, unsprung_mass: 700, wheel_radius: 0.5,
-         roll_stiffness: 700000, roll_damping: 30000, roll_centre_height: 0.6}
+         roll_stiffness: 700000, roll_damping: 30000, roll_centre_height: 0.6,
+         lateral_stiffness: 1800000}
 hitches:
   - name: fifth wheel
     kind: fifth_wheel
