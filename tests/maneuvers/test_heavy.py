@@ -10,6 +10,7 @@ import pytest
 from vdyn import maneuvers
 from vdyn.linear import state_space
 from vdyn.params import load_vehicle, vehicle_from_dict
+from vdyn.params.static import static_loads
 from vdyn.units import KPH, G
 
 
@@ -114,7 +115,14 @@ def test_suite_of_a_combination_reports_the_truck_metrics_with_verdicts(tmp_path
     assert names == ["static-rollover-threshold", "rearward-amplification", "low-speed-offtracking", "yaw-damping",
                      "jackknife-braking", "step-steer"]  # fmt: skip
     documents = json.loads((tmp_path / "metrics.json").read_text())
-    assert 0.3 < documents[0]["static_rollover_threshold_g"] < 1.9 / 2 / 2.0  # below the rigid trailer's t/2h
+    # below the threshold of the combination as one rigid body: every axle's restoring moment F_z t/2 over the
+    # units' overturning moments m h per g
+    vehicle = load_vehicle("tractor_semitrailer")
+    loads = static_loads(vehicle).axles
+    restoring = sum(load * axle.track / 2 for unit, unit_loads in zip(vehicle.units, loads, strict=True)
+                    for axle, load in zip(unit.axles, unit_loads, strict=True))  # fmt: skip
+    rigid = restoring / sum(unit.mass * G * unit.cg_height for unit in vehicle.units)
+    assert 0.3 < documents[0]["static_rollover_threshold_g"] < rigid
     assert np.isfinite(documents[1]["rearward_amplification"])
 
 

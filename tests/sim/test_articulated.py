@@ -9,7 +9,9 @@ import pytest
 import vdyn
 from vdyn.linear import critical_speed, steady_state_handling
 from vdyn.params import load_vehicle, vehicle_from_dict
+from vdyn.params.static import static_loads
 from vdyn.sim import simulate_batch
+from vdyn.units import G
 
 from ..conftest import SEDAN, car_trailer
 
@@ -104,9 +106,12 @@ def test_batch_of_combinations_equals_single_runs():
         np.testing.assert_array_equal(result["yaw_rate"], single["yaw_rate"])
 
 
-def test_roll_keeps_the_linear_gains_and_each_uncoupled_unit_rolls_as_its_closed_form():
+@pytest.mark.parametrize("height", [None, 1.2])  # fifth wheel at the roll axes, or on the plate's height
+def test_roll_keeps_the_linear_gains_and_each_uncoupled_unit_rolls_as_its_closed_form(height):
     data = load_vehicle("tractor_semitrailer").model_dump(exclude_none=True)
-    data["hitches"][0]["roll_stiffness"] = 0.0  # no roll coupling: each unit rolls on its own suspension
+    data["hitches"][0] |= {"roll_stiffness": 0.0, "height": height}  # no roll coupling: each unit on its own
+    if height is None:
+        del data["hitches"][0]["height"]
     vehicle = vehicle_from_dict(data)
     steer = 0.01
     result = vdyn.simulate(vehicle, speed=20.0, steer=lambda t: steer * (t > 0.5), duration=25.0, dt=2e-3)
@@ -114,20 +119,57 @@ def test_roll_keeps_the_linear_gains_and_each_uncoupled_unit_rolls_as_its_closed
     gains = steady_state_handling(vehicle).gains(20.0)
     assert result["yaw_rate"][-1] / steer == pytest.approx(gains["yaw_rate"], rel=2e-3)
     assert result["articulation_1"][-1] / steer == pytest.approx(gains["articulation"][0], rel=2e-3)
-    for k, suffix in ((0, ""), (1, "_2")):
+    static = static_loads(vehicle)
+    # the hitch's lateral force on the semitrailer (towards the centre): its inertia less its axles' forces
+    trailer = vehicle.units[1]
+    hitch_force = trailer.mass * result["lateral_acceleration_2"][-1] - sum(
+        result[f"fy_2_{i}"][-1] for i in range(1, len(trailer.axles) + 1)
+    )
+    for k, suffix, sign in ((0, "", 1.0), (1, "_2", -1.0)):  # the hitch pushes the tractor out, the trailer in
         unit = vehicle.units[k]
         unsprung = sum(axle.unsprung_mass for axle in unit.axles)
         sprung = unit.mass - unsprung
-        height = (unit.mass * unit.cg_height - sum(a.unsprung_mass * a.wheel_radius for a in unit.axles)) / sprung
-        loads = np.array([a.static_load or 0.0 for a in unit.axles])
-        from vdyn.params.static import static_loads
-
-        loads = np.array(static_loads(vehicle).axles[k])
-        arm = height - np.dot(loads / loads.sum(), [a.roll_centre_height for a in unit.axles])
+        cg = (unit.mass * unit.cg_height - sum(a.unsprung_mass * a.wheel_radius for a in unit.axles)) / sprung
+        carried = np.array(static.axles[k]) / G - [a.unsprung_mass for a in unit.axles]  # by each suspension
+        roll_axis = np.dot(carried / carried.sum(), [a.roll_centre_height for a in unit.axles])
+        arm = cg - roll_axis
+        above = (height - roll_axis) if height else 0.0  # the hitch above this unit's roll axis
         stiffness = sum(axle.roll_stiffness for axle in unit.axles)
         ay, phi = result[f"lateral_acceleration{suffix}"][-1], result[f"roll{suffix}"][-1]
-        assert phi > 0 and stiffness * phi - sprung * 9.80665 * arm * math.sin(phi) == pytest.approx(
-            sprung * arm * ay, rel=5e-3)  # fmt: skip
+        # K phi = m_s h' (a_y + g sin phi) + the hitch's lateral force and leaning vertical load at its height
+        hitch = sign * (hitch_force * above + static.hitches[0] * above * math.sin(phi))
+        assert phi > 0 and stiffness * phi - sprung * G * arm * math.sin(phi) == pytest.approx(
+            sprung * arm * ay + hitch, rel=5e-3)  # fmt: skip
+
+
+def test_whole_combination_statics_balance_the_ground_moments():
+    vehicle = load_vehicle("tractor_semitrailer")  # fifth wheel 1.2 m high, roll-coupled, compliant axles
+    data = vehicle.model_dump(exclude_none=True)
+    for unit in data["units"]:
+        for axle in unit["axles"]:
+            del axle["lateral_stiffness"]  # (the shift's weight moment is tested on the rigid truck)
+    vehicle = vehicle_from_dict(data)
+    result = vdyn.simulate(vehicle, speed=20.0, steer=lambda t: 0.035 * (t > 0.5), duration=25.0, dt=2e-3)
+    static = static_loads(vehicle)
+    ground = expected = 0.0
+    for k, unit in enumerate(vehicle.units):
+        suffix = "" if k == 0 else f"_{k + 1}"
+        for i, axle in enumerate(unit.axles, start=1):
+            label = f"{k + 1}_{i}"
+            ground += (result[f"fz_{label}r"][-1] - result[f"fz_{label}l"][-1]) / 2 * axle.track
+        sprung = unit.mass - sum(axle.unsprung_mass for axle in unit.axles)
+        cg = (unit.mass * unit.cg_height - sum(a.unsprung_mass * a.wheel_radius for a in unit.axles)) / sprung
+        carried = np.array(static.axles[k]) / G - [a.unsprung_mass for a in unit.axles]
+        arm = cg - np.dot(carried / carried.sum(), [a.roll_centre_height for a in unit.axles])
+        phi = result[f"roll{suffix}"][-1]
+        expected += unit.mass * unit.cg_height * result[f"lateral_acceleration{suffix}"][-1]
+        expected += sprung * G * arm * math.sin(phi)
+        # the kingpin load leans with both units: down on the tractor, up on the trailer
+        roll_axis = cg - arm
+        lean = (1.2 - roll_axis) * math.sin(phi) * static.hitches[0]
+        expected += lean if k == 0 else -lean
+    assert result["lateral_acceleration"][-1] > 2.0
+    assert ground == pytest.approx(expected, rel=5e-3)
 
 
 def test_roll_off_is_the_yaw_plane_model():

@@ -118,7 +118,9 @@ def test_steady_roll_and_load_transfer_balance_the_overturning_moment():
     sprung = unit.mass - unsprung
     sprung_height = (unit.mass * unit.cg_height - sum(a.unsprung_mass * a.wheel_radius for a in unit.axles)) / sprung
     share_front = 1.6 / 2.7
-    arm = sprung_height - (share_front * 0.05 + (1 - share_front) * 0.10)
+    front, rear = unit.axles
+    carried = (share_front * unit.mass - front.unsprung_mass, (1 - share_front) * unit.mass - rear.unsprung_mass)
+    arm = sprung_height - (carried[0] * 0.05 + carried[1] * 0.10) / sum(carried)  # roll axis: carried-mass mean
     stiffness = sum(axle.roll_stiffness for axle in unit.axles)
     assert stiffness * phi - sprung * G * arm * math.sin(phi) == pytest.approx(sprung * arm * ay, rel=1e-6)
     loads = {f"{i}{side}": steady(result, f"fz_{i}{side}") for i in (1, 2) for side in "lr"}
@@ -129,9 +131,8 @@ def test_steady_roll_and_load_transfer_balance_the_overturning_moment():
     assert overturning == pytest.approx(expected, rel=1e-6)
     # both tracks 1.55 m: the load transfer ratio is the overturning moment over m g t / 2
     assert steady(result, "load_transfer_ratio") == pytest.approx(expected / (unit.mass * G * 1.55 / 2), rel=1e-6)
-    front = unit.axles[0]
     elastic = front.roll_stiffness * phi
-    geometric = (share_front * sprung * front.roll_centre_height + front.unsprung_mass * front.wheel_radius) * ay
+    geometric = (carried[0] * front.roll_centre_height + front.unsprung_mass * front.wheel_radius) * ay
     assert (loads["1r"] - loads["1l"]) / 2 == pytest.approx((elastic + geometric) / front.track, rel=1e-6)
 
 

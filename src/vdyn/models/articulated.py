@@ -10,7 +10,9 @@ every unit's roll ``phi_k``. The hitches are ideal joints, so the ground-plane C
     \mathbf p_k = \mathbf p_1 + \sum_{j<k} \left[a_j \mathbf e(\psi_j) - b_j \mathbf e(\psi_{j+1})\right],
     \qquad \mathbf e(\psi) = (\cos\psi, \sin\psi),
 
-with hitch ``j`` at ``a_j`` on unit ``j`` and at ``b_j`` on unit ``j+1``. Each unit is an unsprung part of mass
+with hitch ``j`` at ``a_j`` on unit ``j`` and at ``b_j`` on unit ``j+1``; with roll, a hitch ``z_j`` above the
+leading unit's roll axis and ``z'_j`` above the trailing unit's leans with both, adding ``-z_j \sin\phi_j
+\mathbf n(\psi_j) + z'_j \sin\phi_{j+1} \mathbf n(\psi_{j+1})`` to the sum. Each unit is an unsprung part of mass
 ``m_k - m_{s,k}`` at ``p_k`` and a sprung mass ``m_{s,k}`` whose CG sits ``h'_k`` above the unit's roll axis:
 at ``p_k - h'_k \sin\phi_k \mathbf n(\psi_k)`` in the ground plane and ``h'_k \cos\phi_k`` up. Every
 velocity is linear in the generalised speeds ``u = (dX_1/dt, dY_1/dt, r_1..r_N, p_1..p_N)``, ``v = J(q) u``,
@@ -23,7 +25,8 @@ and Kane's equations (hitch and suspension forces do no work) give
 
 solved each step by Gaussian elimination. ``F`` holds the tire forces (on the unsprung parts) and gravity (on
 the sprung masses, giving the roll moment ``m_s g h' \sin\phi``); ``Q`` the tires' yaw moments, the suspension
-roll moments ``-K_\phi \phi - C_\phi p`` and the hitch roll coupling ``-k_j (\phi_j - \phi_{j+1})``. Each axle's
+roll moments ``-K_\phi \phi - C_\phi p``, the hitch roll coupling ``-k_j (\phi_j - \phi_{j+1})`` and the static
+hitch load ``F_h`` leaning with the units (``F_h z_j \sin\phi_j``, ``-F_h z'_j \sin\phi_{j+1}``). Each axle's
 wheel loads take the lateral load transfer of the two-track model, ``\mp [G_i a'_{y,k} + K_{\phi,i} \phi_k +
 C_{\phi,i} p_k] / t_i`` (``G_i``: geometric and unsprung part per lateral acceleration; ``a'_{y,k}`` the unit's
 lateral acceleration behind a 10 ms lag), and its left and right tires see their own loads; the static loads
@@ -48,8 +51,9 @@ N_HEAD = 6
 #: Entries per unit: mass, yaw inertia, sprung mass, roll arm h', sprung roll inertia about its CG, roll
 #: stiffness, roll damping (sums over the unit's axles), external side force [N] and yaw moment [N m] on it.
 N_UNIT = 9
-#: Entries per hitch: position on the leading and on the trailing unit, roll coupling stiffness, roll lash.
-N_HITCH = 4
+#: Entries per hitch: position on the leading and on the trailing unit, roll coupling stiffness, roll lash,
+#: height of the coupling point above the leading and above the trailing unit's roll axis, static vertical load.
+N_HITCH = 7
 #: Columns of the axle table.
 UNIT, X, STEER, TIRES, LOAD, KIND, STIFFNESS, TRACK, GEOMETRIC, ROLL_STIFFNESS, ROLL_DAMPING, ROLL_STEER = range(12)
 N_AXLE_COLUMNS = 12
@@ -84,8 +88,25 @@ def _coordinates(state, n, rolling):
 
 
 @njit(**JIT)
-def _jacobians(p, n, yaw, rates, jac, centripetal):
-    """``J_k`` (n x 2 x size) and ``dJ_k/dt u`` (n x 2) of every unit's ground-plane reference point."""
+def _add_lean(jac, centripetal, k, n, unit, height, yaw, rates, roll, roll_rates):
+    """Add to unit ``k``'s Jacobian and velocity products a point ``height`` above ``unit``'s roll axis, which
+    leans to ``-height sin(phi) n(psi)`` in the ground plane."""
+    c, s = math.cos(yaw[unit]), math.sin(yaw[unit])
+    cp, sp = math.cos(roll[unit]), math.sin(roll[unit])
+    r, q = rates[unit], roll_rates[unit]
+    jac[k, 0, 2 + unit] += height * sp * c  # yaw column: h sin(phi) e
+    jac[k, 1, 2 + unit] += height * sp * s
+    jac[k, 0, 2 + n + unit] += height * cp * s  # roll column: -h cos(phi) n
+    jac[k, 1, 2 + n + unit] += -height * cp * c
+    # h sin(phi) (q^2 + r^2) n + 2 h cos(phi) q r e
+    centripetal[k, 0] += -height * sp * (q * q + r * r) * s + 2 * height * cp * q * r * c
+    centripetal[k, 1] += height * sp * (q * q + r * r) * c + 2 * height * cp * q * r * s
+
+
+@njit(**JIT)
+def _jacobians(p, n, yaw, rates, roll, roll_rates, rolling, jac, centripetal):
+    """``J_k`` (n x 2 x size) and ``dJ_k/dt u`` (n x 2) of every unit's ground-plane reference point (its roll
+    axis under the CG); with roll the hitch points lean with the units they sit on."""
     for k in range(n):
         for row in range(2):
             for col in range(jac.shape[2]):
@@ -98,6 +119,9 @@ def _jacobians(p, n, yaw, rates, jac, centripetal):
                 jac[k, 1, 2 + unit] += arm * c
                 centripetal[k, 0] += -arm * c * rates[unit] ** 2
                 centripetal[k, 1] += -arm * s * rates[unit] ** 2
+            if rolling:  # p_k gains -z sin(phi_j) n_j + z' sin(phi_j+1) n_j+1
+                _add_lean(jac, centripetal, k, n, j, _hitch(p, n, j, 4), yaw, rates, roll, roll_rates)
+                _add_lean(jac, centripetal, k, n, j + 1, -_hitch(p, n, j, 5), yaw, rates, roll, roll_rates)
 
 
 @njit(**JIT)
@@ -159,7 +183,7 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
         if rolling:
             u[2 + n + k] = roll_rates[k]
     jac, centripetal = np.empty((n, 2, size)), np.empty((n, 2))
-    _jacobians(p, n, yaw, rates, jac, centripetal)
+    _jacobians(p, n, yaw, rates, roll, roll_rates, rolling, jac, centripetal)
     forces, moments = np.zeros((n, 2)), np.zeros(n)
     lag_at = 4 + 4 * n
     for i in range(axles.shape[0]):
@@ -242,12 +266,13 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
             matrix[pk, pk] += roll_inertia
             rhs[pk] += -_unit(p, k, 5) * roll[k] - _unit(p, k, 6) * q
     if rolling:
-        for j in range(n - 1):  # roll coupling at the hitches
+        for j in range(n - 1):  # roll coupling at the hitches, and the hitch load leaning with both units
             twist = roll[j] - roll[j + 1]
             free = min(abs(twist), _hitch(p, n, j, 3))  # the lash: no moment inside it
             moment = -_hitch(p, n, j, 2) * (twist - math.copysign(free, twist))
-            rhs[2 + n + j] += moment
-            rhs[2 + n + j + 1] -= moment
+            load = _hitch(p, n, j, 6)  # down on the leading unit, up on the trailing one
+            rhs[2 + n + j] += moment + load * _hitch(p, n, j, 4) * math.sin(roll[j])
+            rhs[2 + n + j + 1] -= moment + load * _hitch(p, n, j, 5) * math.sin(roll[j + 1])
     _solve(matrix, rhs)  # rhs becomes du/dt
     ax_ground, ay_ground = rhs[0], rhs[1]
     ax = ax_ground * c1 + ay_ground * s1
@@ -279,13 +304,20 @@ def unit_motion(state, p, k):
     """Ground position [m] and velocity [m/s] of unit ``k``'s reference point, its yaw [rad] and yaw rate
     [rad/s]."""
     n = int(p[UNITS])
-    yaw, rates, _, _ = _coordinates(state, n, False)
+    rolling = p[ROLL] > 0.0
+    yaw, rates, roll, roll_rates = _coordinates(state, n, rolling)
     x, y = state[0], state[1]
     c1, s1 = math.cos(yaw[0]), math.sin(yaw[0])
     vxg, vyg = state[3] * c1 - state[4] * s1, state[3] * s1 + state[4] * c1
     for j in range(k):
-        for unit, arm in ((j, _hitch(p, n, j, 0)), (j + 1, -_hitch(p, n, j, 1))):
+        for unit, arm, height in ((j, _hitch(p, n, j, 0), _hitch(p, n, j, 4)),
+                                  (j + 1, -_hitch(p, n, j, 1), -_hitch(p, n, j, 5))):  # fmt: skip
             c, s = math.cos(yaw[unit]), math.sin(yaw[unit])
             x, y = x + arm * c, y + arm * s
             vxg, vyg = vxg - arm * s * rates[unit], vyg + arm * c * rates[unit]
+            if rolling:  # the hitch point leans with its unit: -height sin(phi) n
+                lean, lean_rate = height * math.sin(roll[unit]), height * math.cos(roll[unit]) * roll_rates[unit]
+                x, y = x + lean * s, y - lean * c
+                vxg += lean_rate * s + lean * c * rates[unit]
+                vyg += -lean_rate * c + lean * s * rates[unit]
     return x, y, vxg, vyg, yaw[k], rates[k]

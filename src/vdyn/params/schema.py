@@ -303,6 +303,10 @@ class Hitch(Schema):
         ``pin``).
     roll_lash : float
         Free play of the roll coupling [rad]: no moment while the units' roll angles differ by less; default 0.
+    height : float, optional
+        Height of the coupling point above the ground [m] (fifth-wheel plate, drawbar eye): with roll, the
+        hitch's lateral force rolls both units about their roll axes and its vertical load leans with them.
+        Default: at the units' roll axes (no such moments).
     name : str, optional
         Label used in reports.
     """
@@ -312,6 +316,7 @@ class Hitch(Schema):
     kind: Literal["fifth_wheel", "pin"] | None = None
     roll_stiffness: Annotated[float, Field(ge=0.0)] | None = None
     roll_lash: Annotated[float, Field(ge=0.0, le=0.5)] = 0.0
+    height: Annotated[float, Field(gt=0.0, le=3.0)] | None = None
     name: str | None = None
 
 

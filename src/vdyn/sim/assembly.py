@@ -164,35 +164,39 @@ def _unsprung_height(axle, where):
 
 
 def sprung_mass(unit, loads, where, roll=True):
-    """Sprung mass [kg] of a unit, its CG height above the roll axis ``h'`` [m], the axles' shares of the static
-    load, and per axle the geometric and unsprung lateral transfer ``m_s,i h_rc,i + m_u,i h_u,i`` [kg m] (the
-    axle's share of the sprung mass through its roll centre, its unsprung mass at the wheel centre) plus the
-    shift of a laterally compliant axle (:func:`lateral_shift`). With
-    ``roll`` the suspensions must hold the sprung mass upright."""
+    """Sprung mass [kg] of a unit, its CG height above the roll axis ``h'`` [m], the roll axis's height under
+    the CG [m], the axles' shares of the static load, and per axle the geometric and unsprung lateral transfer
+    ``m_c,i (h_rc,i + W_c,i / k_lat,i) + m_u,i h_u,i`` [kg m]: the mass ``m_c,i = F_z0,i / g - m_u,i`` the axle's
+    suspension carries (with a hitch on the unit, its share of the hitch load, whose lateral force it passes
+    too) at its roll centre, shifted by the lateral compliance (:func:`lateral_shift`), and the unsprung mass at
+    the wheel centre. The roll axis height is the carried-mass mean of the roll centres, so that the geometric
+    and the elastic transfer add up to the overturning moment. With ``roll`` the suspensions must hold the
+    sprung mass upright."""
     unsprung = [(axle.unsprung_mass, _unsprung_height(axle, f"{where}.axles[{i}]") if axle.unsprung_mass else 0.0)
                 for i, axle in enumerate(unit.axles)]  # fmt: skip
     mass = unit.mass - sum(m for m, _ in unsprung)
     if mass <= 0.0:
         raise ModelError(f"{where}: the unsprung masses ({unit.mass - mass:g} kg) reach the mass {unit.mass:g}")
     height = (unit.mass * (unit.cg_height or 0.0) - sum(m * h for m, h in unsprung)) / mass
-    total = sum(loads)
-    shares = [load / total for load in loads]
-    arm = height - sum(share * axle.roll_centre_height for share, axle in zip(shares, unit.axles, strict=True))
+    shares = [load / sum(loads) for load in loads]
+    carried = [load / G - m for load, (m, _) in zip(loads, unsprung, strict=True)]
+    roll_axis = sum(c * axle.roll_centre_height for c, axle in zip(carried, unit.axles, strict=True)) / sum(carried)
+    arm = height - roll_axis
     stiffness = sum(axle.roll_stiffness or 0.0 for axle in unit.axles)
     if roll and stiffness <= mass * G * arm:
         raise ModelError(f"{where}: roll stiffness {stiffness:g} N m/rad does not hold the sprung mass "
                          f"({mass * G * arm:g} N m/rad needed at {arm:.3f} m above the roll axis)")  # fmt: skip
-    geometric = [share * mass * axle.roll_centre_height + m * h + lateral_shift(load / G - m, axle)
-                 for share, axle, (m, h), load in zip(shares, unit.axles, unsprung, loads, strict=True)]  # fmt: skip
-    return mass, arm, shares, geometric
+    geometric = [c * (axle.roll_centre_height + lateral_shift(c * G, axle)) + m * h
+                 for c, axle, (m, h) in zip(carried, unit.axles, unsprung, strict=True)]  # fmt: skip
+    return mass, arm, roll_axis, shares, geometric
 
 
-def lateral_shift(sprung, axle):
-    """Load transfer per lateral acceleration from the axle's lateral compliance [kg m]: the mass ``sprung``
-    [kg] the axle's suspension carries (its static load less its unsprung mass; with a hitch on the unit, its
-    share of the hitch load too) shifts sideways over the contact patches by ``sprung a_y / k_lat``, moving its
-    weight ``sprung g`` by that much (Winkler, *Rollover of Heavy Commercial Vehicles*, SAE RR-004, 2000)."""
-    return sprung**2 * G / axle.lateral_stiffness if axle.lateral_stiffness else 0.0
+def lateral_shift(weight, axle):
+    """Lateral shift of the body over the contact patches per lateral force through the axle's suspension,
+    times the ``weight`` [N] that suspension carries [m]: ``weight / k_lat``; 0 for a laterally rigid axle. The
+    shift moves that weight outwards: load transfer ``weight F_y / k_lat`` per track (Winkler, *Rollover of
+    Heavy Commercial Vehicles*, SAE RR-004, 2000)."""
+    return weight / axle.lateral_stiffness if axle.lateral_stiffness else 0.0
 
 
 def two_track_arrays(vehicle: Vehicle, wheel_spin=False, relaxation=False, roll=True, lateral_transfer=True,
@@ -210,7 +214,7 @@ def two_track_arrays(vehicle: Vehicle, wheel_spin=False, relaxation=False, roll=
     if missing:
         hint = "" if not roll else " (or run with roll=False)"
         raise ModelError(f"the two_track model needs {', '.join(missing)}{hint}")
-    sprung, arm, shares, geometric = sprung_mass(unit, [row["load"] for row in rows], "units[0]", roll)
+    sprung, arm, _, shares, geometric = sprung_mass(unit, [row["load"] for row in rows], "units[0]", roll)
     stiffness = [axle.roll_stiffness or 0.0 for axle in unit.axles]
     total_stiffness = sum(stiffness)
     locked_shares = [k / total_stiffness for k in stiffness] if total_stiffness > 0 else shares
@@ -251,29 +255,32 @@ def has_roll_data(vehicle: Vehicle) -> bool:
 
 def _roll_entries(unit, loads, where):
     """Per axle ``(G, K, C)`` (geometric and unsprung transfer per lateral acceleration [kg m], roll stiffness
-    [N m/rad] and damping [N m s/rad]) and the unit's ``(m_s, h', I_xs, K, C)``, as in the two-track model."""
-    mass, arm, _, geometric = sprung_mass(unit, loads, where)
+    [N m/rad] and damping [N m s/rad]), the unit's ``(m_s, h', I_xs, K, C)``, as in the two-track model, and
+    the height of its roll axis [m]."""
+    mass, arm, roll_axis, _, geometric = sprung_mass(unit, loads, where)
     axles = [(g, axle.roll_stiffness, axle.roll_damping) for g, axle in zip(geometric, unit.axles, strict=True)]
     stiffness = sum(axle.roll_stiffness for axle in unit.axles)
-    return axles, (mass, arm, unit.roll_inertia, stiffness, sum(axle.roll_damping for axle in unit.axles))
+    body = (mass, arm, unit.roll_inertia, stiffness, sum(axle.roll_damping for axle in unit.axles))
+    return axles, body, roll_axis
 
 
 def articulated_arrays(vehicle: Vehicle, roll=False):
-    """Axle table (all units' axles, 12 columns), packed tires (2 per axle), and the units' and hitches' entries
-    of the parameter vector (:data:`vdyn.models.articulated.N_UNIT` per unit, ``N_HITCH`` per hitch). With
-    ``roll`` the vehicle needs the roll keys (:func:`has_roll_data`)."""
-    loads = static_loads(vehicle).axles
-    rows, tires, bodies = [], [], []
+    """Axle table (all units' axles, :data:`vdyn.models.articulated.N_AXLE_COLUMNS` columns), packed tires (2 per
+    axle), and the units' and hitches' entries of the parameter vector (``N_UNIT`` per unit, ``N_HITCH`` per
+    hitch). With ``roll`` the vehicle needs the roll keys (:func:`has_roll_data`)."""
+    static = static_loads(vehicle)
+    rows, tires, bodies, roll_axes = [], [], [], []
     for k, unit in enumerate(vehicle.units):
         unit_loads = []
         for i, axle in enumerate(unit.axles):
-            load = axle.static_load or loads[k][i]
+            load = axle.static_load or static.axles[k][i]
             if load is None:
                 raise ModelError(f"units[{k}].axles[{i}]: static load indeterminate; give static_load [N]")
             unit_loads.append(load)
-        entries, body_entries = ([(0.0, 0.0, 0.0)] * len(unit.axles), (0.0, 0.0, 0.0, 0.0, 0.0))
+        entries, body_entries, roll_axis = [(0.0,) * 3] * len(unit.axles), (0.0,) * 5, 0.0
         if roll:
-            entries, body_entries = _roll_entries(unit, unit_loads, f"units[{k}]")
+            entries, body_entries, roll_axis = _roll_entries(unit, unit_loads, f"units[{k}]")
+        roll_axes.append(roll_axis)
         for i, axle in enumerate(unit.axles):
             if axle.tire is not None:
                 kind, left = compiled_tire(axle.tire, "LEFT")
@@ -285,9 +292,13 @@ def articulated_arrays(vehicle: Vehicle, roll=False):
                          *entries[i], axle.roll_steer])  # fmt: skip
             tires += [left, right]
         bodies += [unit.mass, unit.yaw_inertia, *body_entries, 0.0, 0.0]  # no external loads until commanded
-    joints = [value for hitch in vehicle.hitches
-              for value in (hitch.x_leading, hitch.x_trailing, hitch.roll_stiffness or 0.0,
-                            hitch.roll_lash)]  # fmt: skip
+    joints = []
+    for j, hitch in enumerate(vehicle.hitches):
+        lead, trail = (
+            (hitch.height - roll_axes[j], hitch.height - roll_axes[j + 1]) if roll and hitch.height else (0, 0)
+        )
+        joints += [hitch.x_leading, hitch.x_trailing, hitch.roll_stiffness or 0.0, hitch.roll_lash, lead, trail,
+                   static.hitches[j] or 0.0]  # fmt: skip
     return np.array(rows, dtype=float), np.array(tires), bodies + joints
 
 

@@ -49,6 +49,7 @@ units:
       - {name: axle, x: -2.8, cornering_stiffness: 450000, track: 1.85, tires_per_side: 2, unsprung_mass: 800,
          wheel_radius: 0.5, roll_stiffness: 1200000, roll_damping: 40000, roll_centre_height: 0.6}
 hitches:
-  - {name: fifth wheel, kind: fifth_wheel, x_leading: -2.45, x_trailing: 4.2, roll_stiffness: 3000000}
-  - {name: pintle hook, kind: pin, x_leading: -4.3, x_trailing: 2.3}   # no roll coupling
-  - {name: dolly fifth wheel, kind: fifth_wheel, x_leading: 0.0, x_trailing: 4.2, roll_stiffness: 3000000}
+  - {name: fifth wheel, kind: fifth_wheel, x_leading: -2.45, x_trailing: 4.2, roll_stiffness: 3000000, height: 1.2}
+  - {name: pintle hook, kind: pin, x_leading: -4.3, x_trailing: 2.3, height: 0.9}   # no roll coupling
+  - {name: dolly fifth wheel, kind: fifth_wheel, x_leading: 0.0, x_trailing: 4.2, roll_stiffness: 3000000,
+     height: 1.2}

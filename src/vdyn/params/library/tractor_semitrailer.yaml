@@ -48,3 +48,4 @@ hitches:
     x_leading: -2.5     # m, on the tractor relative to its CG
     x_trailing: 5.2     # m, kingpin on the semitrailer relative to its CG
     roll_stiffness: 3000000   # N m/rad, fifth wheel and frames in torsion
+    height: 1.2         # m, fifth-wheel plate above the ground
