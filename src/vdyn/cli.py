@@ -339,12 +339,14 @@ def simulate_command(
     dt: Annotated[float, typer.Option(help="Integration step [s].")] = 1e-3,
     out: Annotated[Path | None, typer.Option(help="Write run.csv, run.parquet and run.png here.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print a JSON summary.")] = False,
-    animate: Annotated[bool, typer.Option(help="With --out: also run.gif and run_top_view.png (top view).")] = False,
+    animate: Annotated[
+        bool, typer.Option(help="With --out: also run.gif (top view, and rear view of roll) and run_top_view.png.")
+    ] = False,
 ):
     """Nonlinear run under an open-loop steer: summary, time histories, plots.
 
     Single units on the single-track or the two-track model with roll; combinations on the articulated model
-    (with roll when the file has the roll data); --animate adds a top view (GIF and PNG)."""
+    (with roll when the file has the roll data); --animate adds a top view (GIF with a rear view of roll, and PNG)."""
     import numpy as np
 
     from vdyn.sim import simulate

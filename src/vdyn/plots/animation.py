@@ -1,5 +1,6 @@
 """Top view of a vehicle's units and axles over time: a PNG strip of outlines and a GIF animation, so that
-offtracking, trailer swing and jackknife can be seen."""
+offtracking, trailer swing and jackknife can be seen; with roll, the GIF adds a rear view of every unit's body
+rolling over its rearmost axle, lifted wheels in red."""
 
 import numpy as np
 
@@ -34,6 +35,40 @@ def _draw_units(axis, vehicle, poses, alpha=1.0):
     return artists
 
 
+def _wheel_load(result, vehicle, k, i, side):
+    """Channel of the load [N] on side ``side`` (``l``/``r``) of axle ``i`` of unit ``k`` (0-based)."""
+    label = f"{k + 1}_{i + 1}" if vehicle.is_combination else f"{i + 1}"
+    return result[f"fz_{label}{side}"]
+
+
+def _draw_rear(axis, vehicle, result, index):
+    """Rear view at sample ``index``: each unit side by side, its body rolled by its roll angle about its roll
+    axis over its rearmost axle's two wheels (red when lifted). Viewed from behind: the vehicle's right on the
+    right, a positive roll (ISO 8855, right side down) turns the body clockwise."""
+    artists, offset = [], 0.0
+    for k, unit in enumerate(vehicle.units):
+        roll = result["roll" if k == 0 else f"roll_{k + 1}"][index]
+        i = min(range(len(unit.axles)), key=lambda a: unit.axles[a].x)
+        axle = unit.axles[i]
+        outline, track = body(unit), axle.track or 2.0
+        pivot = float(np.mean([a.roll_centre_height for a in unit.axles]))
+        top = max(2.0 * (unit.cg_height or 1.0) - pivot, pivot + 0.5)
+        half = outline.width / 2
+        u, z = np.array([-half, half, half, -half, -half]), np.array([pivot, pivot, top, top, pivot]) - pivot
+        c, s = np.cos(roll), np.sin(roll)
+        artists += axis.plot(offset + u * c + z * s, pivot - u * s + z * c, color="tab:blue", lw=1.5)
+        for side, lateral in (("l", -track / 2), ("r", track / 2)):
+            lifted = _wheel_load(result, vehicle, k, i, side)[index] <= 0.0
+            radius = axle.wheel_radius or 0.5
+            artists += axis.plot(offset + lateral + np.array([-0.15, 0.15, 0.15, -0.15, -0.15]),
+                                 np.array([0, 0, 2, 2, 0]) * radius + (0.05 if lifted else 0.0),
+                                 color="tab:red" if lifted else "black", lw=2.0)  # fmt: skip
+        artists.append(axis.text(offset, top + 0.4, f"{unit.name}\n{np.degrees(roll):+.1f} deg", ha="center",
+                                 fontsize=8))  # fmt: skip
+        offset += outline.width + 1.2
+    return artists
+
+
 def top_view_strip(result, vehicle, count=8):
     """One figure with the outlines at ``count`` instants over the run and the CG paths."""
     plt = pyplot()
@@ -54,11 +89,23 @@ def top_view_strip(result, vehicle, count=8):
 
 def write_animation(result, vehicle, path, fps=10, window=30.0):
     """A GIF of the top view (Pillow writer), one frame per ``1/fps`` seconds of the run, the view following the
-    lead unit over a ``window`` [m] wide field; returns the path."""
+    units over a ``window`` [m] square field, and beside it the rear view when the run has roll; returns the
+    path."""
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     plt = pyplot()
-    figure, axis = plt.subplots(figsize=(8, 5))
+    rolling = "roll" in result.channels
+    if rolling:
+        figure, (axis, rear) = plt.subplots(1, 2, figsize=(12, 5), gridspec_kw={"width_ratios": [3, 2]})
+        width = sum(body(unit).width + 1.2 for unit in vehicle.units)
+        rear.set_xlim(-2.0, width - 1.0)
+        rear.set_ylim(-0.3, 2.0 * max(unit.cg_height or 1.0 for unit in vehicle.units) + 1.2)
+        rear.set_aspect("equal")
+        rear.axhline(0.0, color="tab:gray", lw=1.0)
+        rear.set_title("rear view (roll)")
+        rear.set_xlabel("lateral [m], right to the right")
+    else:
+        figure, axis = plt.subplots(figsize=(8, 5))
     frames = np.unique(np.searchsorted(result.time, np.arange(0.0, result.time[-1] + 1e-9, 1.0 / fps)))
     frames = frames[frames < len(result.time)]
     drawn = []
@@ -68,9 +115,11 @@ def write_animation(result, vehicle, path, fps=10, window=30.0):
             artist.remove()
         drawn.clear()
         drawn.extend(_draw_units(axis, vehicle, _poses(result, vehicle, index)))
-        x, y = result["x"][index], result["y"][index]
-        axis.set_xlim(x - 0.75 * window, x + 0.25 * window)
-        axis.set_ylim(y - 0.3 * window, y + 0.3 * window)
+        if rolling:
+            drawn.extend(_draw_rear(rear, vehicle, result, index))
+        x, y = np.mean([pose[:2] for pose in _poses(result, vehicle, index)], axis=0)  # the units' centre
+        axis.set_xlim(x - 0.5 * window, x + 0.5 * window)
+        axis.set_ylim(y - 0.5 * window, y + 0.5 * window)
         axis.set_title(f"{vehicle.name}  t = {result.time[index]:.1f} s")
         return drawn
 
