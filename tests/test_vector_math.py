@@ -49,8 +49,9 @@ def test_exp(x):
 @given(st.floats(1e-300, 1e300), st.floats(-3.0, 3.0))
 def test_log_and_power(x, y):
     _close(vm.log(x), math.log(x))
-    if abs(y * math.log(x)) < 700.0:
-        assert vm.power(x, y) == pytest.approx(x**y, rel=1e-13)
+    exponent = abs(y * math.log(x))
+    if exponent < 700.0:  # exp(y log x): the log's rounding grows with the exponent
+        assert vm.power(x, y) == pytest.approx(x**y, rel=1e-15 * (2.0 + exponent))
 
 
 def test_special_values():

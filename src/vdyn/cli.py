@@ -555,7 +555,7 @@ SUITE_COLUMNS = (
 
 #: The set of ``vdyn suite`` for combinations (the step steer takes the heavy-vehicle level of ISO 14793).
 HEAVY_SUITE = (
-    ("static-rollover-threshold", False, {}), ("rearward-amplification", False, {}),
+    ("static-rollover-threshold", False, {}), ("tilt-table", False, {}), ("rearward-amplification", False, {}),
     ("low-speed-offtracking", False, {}), ("yaw-damping", False, {}), ("jackknife-braking", False, {}),
     ("step-steer", True, {}),
 )  # fmt: skip

@@ -6,11 +6,14 @@ import math
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 from vdyn import maneuvers
+from vdyn.errors import SimulationError
 from vdyn.linear import state_space
 from vdyn.params import load_vehicle, vehicle_from_dict
 from vdyn.params.static import static_loads
+from vdyn.sim import simulate
 from vdyn.units import KPH, G
 
 
@@ -51,6 +54,40 @@ def test_static_rollover_threshold_follows_the_quasi_static_formula(stiffness, s
         rigid = maneuvers.run("static-rollover-threshold", rigid_truck(stiffness), steer_rate=0.25).metrics
         ratio = result.metrics["static_rollover_threshold_g"] / rigid["static_rollover_threshold_g"]
         assert ratio == pytest.approx(height / (height + shift), rel=0.01)
+
+
+@pytest.mark.parametrize("stiffness", [2000.0, 5.0])  # roll stiffness per axle load: near rigid, compliant
+def test_tilt_table_ratio_follows_the_statics_of_the_tilted_vehicle(stiffness):
+    vehicle = rigid_truck(stiffness)
+    unit = vehicle.units[0]
+    result = maneuvers.run("tilt-table", vehicle)
+    run = result.runs["tilt"]
+    assert np.max(np.abs(run["yaw"])) < 0.01  # heading held along the platform
+    track, height, mass = 1.9, unit.cg_height, unit.mass
+    arm, roll_axis = height - 0.6, 0.6
+    roll_stiffness = stiffness * sum((87.92e3, 83.53e3, 83.53e3))
+
+    def roll(angle):  # K phi = m h' g sin(angle + phi): the body leans on its springs
+        return brentq(lambda phi: roll_stiffness * phi - mass * arm * G * math.sin(angle + phi), 0.0, 1.0)
+
+    def overturning(angle):  # about the centre line: gravity's components at the leaning CG, less m g cos t/2
+        return roll_axis * math.sin(angle) + arm * math.sin(angle + roll(angle)) - math.cos(angle) * track / 2
+
+    expected = math.tan(brentq(overturning, 0.1, 1.0))
+    assert result.metrics["static_rollover_threshold_g"] == pytest.approx(expected, rel=0.01)
+    if stiffness > 1e3:
+        assert result.metrics["static_rollover_threshold_g"] == pytest.approx(track / (2 * height), rel=0.005)
+    # the wheel loads carry the weight's component normal to the platform
+    at = int(np.argmax(run.time > 20.0))
+    loads = sum(run[f"fz_{i}{side}"][at] for i in (1, 2, 3) for side in "lr")
+    assert loads == pytest.approx(mass * G * math.cos(math.radians(0.5) * run.time[at]), rel=2e-3)
+
+
+def test_a_cross_slope_needs_a_model_with_wheel_loads():
+    with pytest.raises(SimulationError, match="bank: a cross slope needs the two_track model"):
+        simulate("sedan", bank=0.05, duration=0.1)
+    with pytest.raises(SimulationError, match="within"):
+        simulate("sedan", model="two_track", bank=1.0, duration=0.1)
 
 
 def test_suspension_lateral_stiffness_combines_links_and_tires_in_series():
@@ -112,8 +149,8 @@ def test_suite_of_a_combination_reports_the_truck_metrics_with_verdicts(tmp_path
     for text in ("rearward_amplification", "swept_path_width", "yaw_damping_ratio &gt;= 0.3"):
         assert text in report
     names = [d["maneuver"] for d in json.loads((tmp_path / "metrics.json").read_text())]
-    assert names == ["static-rollover-threshold", "rearward-amplification", "low-speed-offtracking", "yaw-damping",
-                     "jackknife-braking", "step-steer"]  # fmt: skip
+    assert names == ["static-rollover-threshold", "tilt-table", "rearward-amplification", "low-speed-offtracking",
+                     "yaw-damping", "jackknife-braking", "step-steer"]  # fmt: skip
     documents = json.loads((tmp_path / "metrics.json").read_text())
     # below the threshold of the combination as one rigid body: every axle's restoring moment F_z t/2 over the
     # units' overturning moments m h per g
@@ -123,7 +160,8 @@ def test_suite_of_a_combination_reports_the_truck_metrics_with_verdicts(tmp_path
                     for axle, load in zip(unit.axles, unit_loads, strict=True))  # fmt: skip
     rigid = restoring / sum(unit.mass * G * unit.cg_height for unit in vehicle.units)
     assert 0.3 < documents[0]["static_rollover_threshold_g"] < rigid
-    assert np.isfinite(documents[1]["rearward_amplification"])
+    assert 0.3 < documents[1]["static_rollover_threshold_g"] < rigid  # the tilt table
+    assert np.isfinite(documents[2]["rearward_amplification"])
 
 
 def test_heavy_vehicles_take_the_heavy_vehicle_test_levels():

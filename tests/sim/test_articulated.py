@@ -142,34 +142,43 @@ def test_roll_keeps_the_linear_gains_and_each_uncoupled_unit_rolls_as_its_closed
             sprung * arm * ay + hitch, rel=5e-3)  # fmt: skip
 
 
-def test_whole_combination_statics_balance_the_ground_moments():
+@pytest.mark.parametrize("bank", [0.0, 0.2])  # a steady turn on a level road; straight on a cross slope
+def test_whole_combination_statics_balance_the_ground_moments(bank):
     vehicle = load_vehicle("tractor_semitrailer")  # fifth wheel 1.2 m high, roll-coupled, compliant axles
     data = vehicle.model_dump(exclude_none=True)
     for unit in data["units"]:
         for axle in unit["axles"]:
             del axle["lateral_stiffness"]  # (the shift's weight moment is tested on the rigid truck)
     vehicle = vehicle_from_dict(data)
-    result = vdyn.simulate(vehicle, speed=20.0, steer=lambda t: 0.035 * (t > 0.5), duration=25.0, dt=2e-3)
+    if bank:  # straight ahead, the heading held, drifting slowly down the slope
+        result = vdyn.simulate(vehicle, speed=5.0, duration=25.0, dt=2e-3, bank=bank,
+                               controller=lambda s: {"steer": -5.0 * s["yaw"] - s["yaw_rate"]})  # fmt: skip
+    else:
+        result = vdyn.simulate(vehicle, speed=20.0, steer=lambda t: 0.035 * (t > 0.5), duration=25.0, dt=2e-3)
+    normal, slope = G * math.cos(bank), G * math.sin(bank)
     static = static_loads(vehicle)
-    ground = expected = 0.0
+    ground = expected = loads = 0.0
     for k, unit in enumerate(vehicle.units):
         suffix = "" if k == 0 else f"_{k + 1}"
         for i, axle in enumerate(unit.axles, start=1):
             label = f"{k + 1}_{i}"
             ground += (result[f"fz_{label}r"][-1] - result[f"fz_{label}l"][-1]) / 2 * axle.track
+            loads += result[f"fz_{label}r"][-1] + result[f"fz_{label}l"][-1]
         sprung = unit.mass - sum(axle.unsprung_mass for axle in unit.axles)
         cg = (unit.mass * unit.cg_height - sum(a.unsprung_mass * a.wheel_radius for a in unit.axles)) / sprung
         carried = np.array(static.axles[k]) / G - [a.unsprung_mass for a in unit.axles]
         arm = cg - np.dot(carried / carried.sum(), [a.roll_centre_height for a in unit.axles])
         phi = result[f"roll{suffix}"][-1]
-        expected += unit.mass * unit.cg_height * result[f"lateral_acceleration{suffix}"][-1]
-        expected += sprung * G * arm * math.sin(phi)
+        # the lateral specific force (motion less gravity's pull down the slope) at the CG height
+        specific = result[f"lateral_acceleration{suffix}"][-1] + slope * math.cos(result[f"yaw{suffix}"][-1])
+        expected += unit.mass * unit.cg_height * specific + sprung * normal * arm * math.sin(phi)
         # the kingpin load leans with both units: down on the tractor, up on the trailer
         roll_axis = cg - arm
-        lean = (1.2 - roll_axis) * math.sin(phi) * static.hitches[0]
+        lean = (1.2 - roll_axis) * math.sin(phi) * static.hitches[0] * normal / G
         expected += lean if k == 0 else -lean
-    assert result["lateral_acceleration"][-1] > 2.0
+    assert expected > 0.15 * G * sum(unit.mass * unit.cg_height for unit in vehicle.units)  # 0.15 g or more
     assert ground == pytest.approx(expected, rel=5e-3)
+    assert loads == pytest.approx(sum(unit.mass for unit in vehicle.units) * normal, rel=1e-3)
 
 
 def test_roll_off_is_the_yaw_plane_model():

@@ -9,6 +9,7 @@ from vdyn.maneuvers.heavy import (
     LowSpeedOfftracking,
     RearwardAmplification,
     StaticRolloverThreshold,
+    TiltTable,
     YawDamping,
 )
 from vdyn.maneuvers.lane_change import LaneChange38881, LaneChange38882
@@ -24,7 +25,7 @@ MANEUVERS = {
         ConstantRadius(), ConstantSteer(), ConstantSpeed(), StepSteer(), SineSteer(), SweptSine(), RandomSteer(),
         PulseSteer(), FullSineLaneChange(), LaneChange38881(), LaneChange38882(), BrakingInTurn(), PowerOff(),
         SplitMu(), Crosswind(), Fishhook(), SineWithDwell(), StaticRolloverThreshold(), RearwardAmplification(),
-        LowSpeedOfftracking(), YawDamping(), JackknifeBraking(),
+        TiltTable(), LowSpeedOfftracking(), YawDamping(), JackknifeBraking(),
     )
 }  # fmt: skip
 

@@ -15,6 +15,7 @@ from vdyn.maneuvers.turn import circle_run
 from vdyn.params.static import body, unit_extent
 from vdyn.sim import simulate
 from vdyn.sim.assembly import has_roll_data
+from vdyn.sim.simulate import MAX_BANK
 from vdyn.units import DEG, KPH, G
 
 
@@ -50,6 +51,33 @@ def _thinned(x, y):
     return x[keep], y[keep]
 
 
+def _rollover_model(vehicle, model, name):
+    """The model a rollover test runs: the articulated model with roll for a combination, the two-track model
+    for a single unit."""
+    if vehicle.is_combination:
+        if not has_roll_data(vehicle):
+            raise SimulationError(f"{name}: {vehicle.name} needs the roll keys of every unit, axle and fifth wheel "
+                                  "(docs/articulated.md)")  # fmt: skip
+        return "articulated"
+    if model != "two_track":
+        raise SimulationError(f"{name}: a single unit needs the two-track model (roll and wheel loads)")
+    return model
+
+
+def _all_lifted(vehicle, result):
+    """Index of the first sample at which the left wheels of every axle but the steer axles have lifted (or a
+    unit rolled over), None if they never do."""
+    inner = np.ones(len(result.time), dtype=bool)
+    for k, unit in enumerate(vehicle.units):
+        for i, axle in enumerate(unit.axles):
+            if axle.steer == 0.0:  # a left turn, or a table low on the right, unloads the left wheels
+                label = f"{k + 1}_{i + 1}" if vehicle.is_combination else f"{i + 1}"
+                inner &= result[f"fz_{label}l"] <= 0.0
+    if any(event.name == "rollover" for event in result.events):  # a unit's side lifted: the run ended there
+        inner[-1] = True
+    return int(np.argmax(inner)) if np.any(inner) else None
+
+
 class StaticRolloverThreshold(Maneuver):
     """Static rollover threshold by slowly increasing steer (two-track model of a single unit, articulated model
     with roll of a combination): the steer ramps at the test speed until the inner wheels of every axle but the
@@ -67,37 +95,65 @@ class StaticRolloverThreshold(Maneuver):
     )
 
     def _run(self, vehicle, model, speed, o, progress):
-        if vehicle.is_combination:
-            if not has_roll_data(vehicle):
-                raise SimulationError(f"{self.name}: {vehicle.name} needs the roll keys of every unit, axle and "
-                                      "fifth wheel (docs/articulated.md)")  # fmt: skip
-            model = "articulated"
-        elif model != "two_track":
-            raise SimulationError(f"{self.name}: a single unit needs the two-track model (roll and wheel loads)")
+        model = _rollover_model(vehicle, model, self.name)
         rate = o["steer_rate"] * DEG
         result = simulate(vehicle, model=model, speed=speed, steer=lambda t: rate * np.asarray(t),
                           duration=o["duration"], dt=o["dt"])  # fmt: skip
         progress(1, 1)
-        inner = np.ones(len(result.time), dtype=bool)
-        for k, unit in enumerate(vehicle.units):
-            for i, axle in enumerate(unit.axles):
-                if axle.steer == 0.0:  # a left turn unloads the left wheels
-                    label = f"{k + 1}_{i + 1}" if vehicle.is_combination else f"{i + 1}"
-                    inner &= result[f"fz_{label}l"] <= 0.0
-        rolled = [event for event in result.events if event.name == "rollover"]
-        if rolled:  # a unit's wheels all lifted on one side: the run ended there
-            inner[-1] = True
         peak = float(np.max(result["lateral_acceleration"]))
-        if not np.any(inner):  # the tires slide before the vehicle rolls over: no threshold from this test
+        at = _all_lifted(vehicle, result)
+        if at is None:  # the tires slide before the vehicle rolls over: no threshold from this test
             metrics = {"static_rollover_threshold_g": None, "max_lateral_acceleration_g": peak / G}
             note = f"no wheel lift: the tires saturate first (largest lateral acceleration {peak / G:.3f} g)"
             return {"ramp_steer": result}, metrics, [note]
-        at = int(np.argmax(inner))
         ay = float(result["lateral_acceleration"][at])
         metrics = {"static_rollover_threshold_g": ay / G, "lift_time": float(result.time[at]),
                    "roll_at_threshold_deg": float(result["roll"][at]) / DEG,
                    "max_lateral_acceleration_g": peak / G}  # fmt: skip
         return {"ramp_steer": result}, metrics, ["SRT when the inner wheels of all non-steer axles have lifted"]
+
+
+#: Heading hold on the tilt table: steer [rad] per heading [rad] and per yaw rate [rad/s].
+HEADING_GAIN, HEADING_DAMPING = 5.0, 1.0
+
+
+class TiltTable(Maneuver):
+    """Static rollover threshold on a simulated tilt table: the vehicle stands on a platform whose right side
+    lowers at ``tilt_rate`` until the uphill wheels of every axle but the steer axles have lifted; the
+    tilt-table ratio ``tan(angle)`` then is the SRT estimate, in g (SAE J2180). The tires hold the vehicle by
+    their slip, so it rolls forward at walking pace, its heading held along the platform's axis (it drifts
+    slowly downhill, unaccelerated); the platform's gravity gives it no longitudinal pull."""
+
+    name = "tilt-table"
+    title = "Static rollover threshold (tilt table)"
+    standard = "SAE J2180 tilt-table ratio; NTC PBS static rollover threshold"
+    default_speed = 2.0
+    default_model = "two_track"
+    options = (
+        Option("tilt_rate", 0.5, "deg/s", "tilt rate of the platform"),
+        Option("duration", 90.0, "s", "longest tilt"),
+        Option("dt", 2e-3, "s", "integration step"),
+    )
+
+    def _run(self, vehicle, model, speed, o, progress):
+        model = _rollover_model(vehicle, model, self.name)
+        rate = o["tilt_rate"] * DEG
+
+        def controller(signals):  # heading held at zero; the platform tilting
+            steer = -HEADING_GAIN * signals["yaw"] - HEADING_DAMPING * signals["yaw_rate"]
+            return {"steer": steer, "bank": min(rate * signals["time"], MAX_BANK)}
+
+        result = simulate(vehicle, model=model, speed=speed, controller=controller, duration=o["duration"],
+                          dt=o["dt"])  # fmt: skip
+        progress(1, 1)
+        at = _all_lifted(vehicle, result)
+        if at is None:
+            return {"tilt": result}, {"static_rollover_threshold_g": None}, ["no wheel lift within the tilt"]
+        angle = min(rate * float(result.time[at]), MAX_BANK)
+        metrics = {"static_rollover_threshold_g": math.tan(angle), "tilt_angle_deg": angle / DEG,
+                   "roll_at_threshold_deg": float(result["roll"][at]) / DEG}  # fmt: skip
+        return {"tilt": result}, metrics, ["tilt-table ratio tan(angle) when the uphill wheels of all non-steer "
+                                           "axles have lifted"]  # fmt: skip
 
 
 class RearwardAmplification(Maneuver):

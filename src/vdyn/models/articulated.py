@@ -43,11 +43,12 @@ import numpy as np
 from numba import njit
 
 from vdyn.models.single_track import JIT, wheel_force
+from vdyn.models.two_track import gravity
 from vdyn.units import G
 
 #: Entries of the parameter vector before the units and hitches.
-HOLD, SET_SPEED, GAIN, UNITS, DRAG, ROLL = range(6)
-N_HEAD = 6
+HOLD, SET_SPEED, GAIN, UNITS, DRAG, ROLL, BANK = range(7)
+N_HEAD = 7
 #: Entries per unit: mass, yaw inertia, sprung mass, roll arm h', sprung roll inertia about its CG, roll
 #: stiffness, roll damping (sums over the unit's axles), external side force [N] and yaw moment [N m] on it.
 N_UNIT = 9
@@ -186,6 +187,7 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
     _jacobians(p, n, yaw, rates, roll, roll_rates, rolling, jac, centripetal)
     forces, moments = np.zeros((n, 2)), np.zeros(n)
     lag_at = 4 + 4 * n
+    normal, _, slope = gravity(p[BANK], 0.0)  # the cross slope pulls along the ground's -y axis
     for i in range(axles.shape[0]):
         k = int(axles[i, UNIT])
         ck, sk = math.cos(yaw[k]), math.sin(yaw[k])
@@ -207,7 +209,7 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
         sliding = brake[i]  # friction coefficient of a locked axle, 0 while it rolls
         speed = math.sqrt(v_long * v_long + v_lat * v_lat + LOCK_SPEED * LOCK_SPEED)
         for side in range(2):  # left (0) and right (1), each with its own load
-            load = max(0.5 * axles[i, LOAD] + (transfer if side == 1 else -transfer), 0.0)
+            load = max(0.5 * axles[i, LOAD] * normal / G + (transfer if side == 1 else -transfer), 0.0)
             if sliding > 0.0:  # locked wheels slide: friction opposing the contact point's velocity
                 fx, fy = fx - sliding * load * v_long / speed, fy - sliding * load * v_lat / speed
             else:
@@ -228,6 +230,8 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
         forces[k, 1] += side * math.cos(yaw[k])
         moments[k] += _unit(p, k, 8)
     lead_x = p[GAIN] * (p[SET_SPEED] - vx) * mass_total if p[HOLD] > 0.0 else 0.0
+    if p[HOLD] > 0.0:  # the holder also carries the slope's pull along the lead unit
+        lead_x -= mass_total * slope * s1
     lead_x -= p[DRAG] * vx * abs(vx)
     forces[0, 0] += lead_x * c1
     forces[0, 1] += lead_x * s1
@@ -242,8 +246,8 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
         for col in range(size):
             jx[col], jy[col] = jac[k, 0, col], jac[k, 1, col]
         # the unsprung part carries the tire forces
-        _add_body(matrix, rhs, mass - sprung, jx, jy, zero, forces[k, 0], forces[k, 1], 0.0, centripetal[k, 0],
-                  centripetal[k, 1], 0.0)  # fmt: skip
+        _add_body(matrix, rhs, mass - sprung, jx, jy, zero, forces[k, 0], forces[k, 1] + (mass - sprung) * slope,
+                  0.0, centripetal[k, 0], centripetal[k, 1], 0.0)  # fmt: skip
         if rolling:  # the sprung mass, offset -h' sin(phi) n and h' cos(phi) up; gravity gives the roll moment
             arm, roll_inertia = _unit(p, k, 3), _unit(p, k, 4)
             ck, sk = math.cos(yaw[k]), math.sin(yaw[k])
@@ -262,7 +266,7 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
             cx = centripetal[k, 0] + arm * sp * (q * q + r * r) * (-sk) + 2 * arm * cp * q * r * ck
             cy = centripetal[k, 1] + arm * sp * (q * q + r * r) * ck + 2 * arm * cp * q * r * sk
             cz = -arm * cp * q * q
-            _add_body(matrix, rhs, sprung, jx, jy, jz, 0.0, 0.0, -sprung * G, cx, cy, cz)
+            _add_body(matrix, rhs, sprung, jx, jy, jz, 0.0, sprung * slope, -sprung * normal, cx, cy, cz)
             matrix[pk, pk] += roll_inertia
             rhs[pk] += -_unit(p, k, 5) * roll[k] - _unit(p, k, 6) * q
     if rolling:
@@ -270,7 +274,7 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
             twist = roll[j] - roll[j + 1]
             free = min(abs(twist), _hitch(p, n, j, 3))  # the lash: no moment inside it
             moment = -_hitch(p, n, j, 2) * (twist - math.copysign(free, twist))
-            load = _hitch(p, n, j, 6)  # down on the leading unit, up on the trailing one
+            load = _hitch(p, n, j, 6) * normal / G  # down on the leading unit, up on the trailing one
             rhs[2 + n + j] += moment + load * _hitch(p, n, j, 4) * math.sin(roll[j])
             rhs[2 + n + j + 1] -= moment + load * _hitch(p, n, j, 5) * math.sin(roll[j + 1])
     _solve(matrix, rhs)  # rhs becomes du/dt
@@ -294,7 +298,7 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
             for col in range(size):
                 ax_k += jac[k, 0, col] * rhs[col]
                 ay_k += jac[k, 1, col] * rhs[col]
-            lateral = -ax_k * math.sin(yaw[k]) + ay_k * math.cos(yaw[k])
+            lateral = -ax_k * math.sin(yaw[k]) + (ay_k - slope) * math.cos(yaw[k])  # the specific force
             dstate[lag_at + k] = (lateral - state[lag_at + k]) / LOAD_TRANSFER_LAG
     return ax, ay
 

@@ -58,8 +58,8 @@ N_WHEEL_COLUMNS = 25
 #: Entries of the parameter vector.
 (MASS, YAW_INERTIA, HEIGHT, HOLD, SET_SPEED, GAIN, SPIN, RELAX, DRAG, LIFT_FACTOR, ROLL, LATERAL_TRANSFER,
  SPRUNG_MASS, ROLL_ARM, ROLL_INERTIA, ROLL_STIFFNESS_TOTAL, ROLL_DAMPING_TOTAL, COMPLIANT, SIDE_FORCE,
- YAW_MOMENT) = range(20)  # fmt: skip
-N_PARAMETERS = 20
+ YAW_MOMENT, BANK) = range(21)  # fmt: skip
+N_PARAMETERS = 21
 N_BODY_STATES = 10
 #: Time constant of the steering compliance [s].
 STEERING_LAG = 0.01
@@ -74,6 +74,15 @@ def block_offsets(p, wheels):
     relax_at = N_BODY_STATES + (2 * count if p[SPIN] > 0.0 else 0)
     compliance_at = relax_at + (count if p[RELAX] > 0.0 else 0)
     return relax_at, compliance_at
+
+
+@njit(**JIT)
+def gravity(bank, yaw):
+    """Gravity on a road that slopes down to the right of the ground frame by ``bank`` [rad] (a cross slope, or
+    a tilt table): its component normal to the road and its components along the axes of a unit at ``yaw``
+    [m/s^2]."""
+    slope = -G * math.sin(bank)  # along the ground's y axis
+    return G * math.cos(bank), slope * math.sin(yaw), slope * math.cos(yaw)
 
 
 @njit(**JIT)
@@ -93,13 +102,14 @@ def derivatives(state, delta, drive, brake, p, wheels, tires, out, dstate):
     [m/s^2] of the CG. ``drive`` and ``brake`` are wheel torques [N m]."""
     mass, height = p[MASS], p[HEIGHT]
     psi, vx, vy, r = state[2], state[3], state[4], state[5]
+    normal, gx, gy = gravity(p[BANK], psi)
     rolling, spin, relax, compliant = p[ROLL] > 0.0, p[SPIN] > 0.0, p[RELAX] > 0.0, p[COMPLIANT] > 0.0
     phi, roll_rate = (state[6], state[7]) if rolling else (0.0, 0.0)
     count = wheels.shape[0]
     relax_at, compliance_at = block_offsets(p, wheels)
     ax_load, ay_load = state[8], state[9]
     if p[HOLD] > 0.0:
-        ax_load = p[GAIN] * (p[SET_SPEED] - vx) - vy * r
+        ax_load = p[GAIN] * (p[SET_SPEED] - vx) - vy * r - gx
     if compliant:
         for i in range(count // 2):
             dstate[compliance_at + i] = 0.0
@@ -119,7 +129,7 @@ def derivatives(state, delta, drive, brake, p, wheels, tires, out, dstate):
             alpha = math.atan(deflection_y / row[SIGMA_Y])
         else:
             alpha = math.atan2(v_lat, abs(v_long))
-        fz = row[LOAD] + row[PITCH] * mass * ax_load * height - row[LIFT] * p[LIFT_FACTOR] * vx * vx
+        fz = row[LOAD] * normal / G + row[PITCH] * mass * ax_load * height - row[LIFT] * p[LIFT_FACTOR] * vx * vx
         if lateral:
             if rolling:
                 fz += row[GEOMETRIC] * ay_load + row[ROLL_STIFFNESS] * phi + row[ROLL_DAMPING] * roll_rate
@@ -150,14 +160,16 @@ def derivatives(state, delta, drive, brake, p, wheels, tires, out, dstate):
     force_x -= p[DRAG] * vx * abs(vx)
     force_y += p[SIDE_FORCE]  # external side force (crosswind) at the CG
     moment += p[YAW_MOMENT]
-    holder = mass * (p[GAIN] * (p[SET_SPEED] - vx) - vy * r) - force_x if p[HOLD] > 0.0 else 0.0
-    ax = (force_x + holder) / mass
+    holder = mass * (p[GAIN] * (p[SET_SPEED] - vx) - vy * r - gx) - force_x if p[HOLD] > 0.0 else 0.0
+    ax = (force_x + holder) / mass  # the specific forces (what loads the wheels)
     ay = force_y / mass
-    roll_axis_ay = ay
+    force_y += mass * gy  # with the road's cross slope
+    roll_axis_ay = ay + gy
     dstate[6] = dstate[7] = 0.0
     if rolling:  # lateral and roll equations solved together for a_y (roll axis) and the roll acceleration
         coupling = p[SPRUNG_MASS] * p[ROLL_ARM]
-        roll_moment = coupling * G * math.sin(phi) - p[ROLL_STIFFNESS_TOTAL] * phi - p[ROLL_DAMPING_TOTAL] * roll_rate
+        roll_moment = coupling * (normal * math.sin(phi) - gy) - p[ROLL_STIFFNESS_TOTAL] * phi
+        roll_moment -= p[ROLL_DAMPING_TOTAL] * roll_rate
         determinant = mass * p[ROLL_INERTIA] - coupling * coupling
         roll_axis_ay = (p[ROLL_INERTIA] * force_y + coupling * roll_moment) / determinant
         dstate[6] = roll_rate
@@ -169,9 +181,9 @@ def derivatives(state, delta, drive, brake, p, wheels, tires, out, dstate):
     dstate[0] = vx * math.cos(psi) - vy * math.sin(psi)
     dstate[1] = vx * math.sin(psi) + vy * math.cos(psi)
     dstate[2] = r
-    dstate[3] = ax + vy * r
+    dstate[3] = ax + gx + vy * r
     dstate[4] = roll_axis_ay - vx * r
     dstate[5] = moment / p[YAW_INERTIA]
     dstate[8] = (ax - ax_load) / LOAD_TRANSFER_LAG
     dstate[9] = (ay - ay_load) / LOAD_TRANSFER_LAG
-    return ax, ay
+    return ax + gx, ay + gy

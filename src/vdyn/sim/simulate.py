@@ -161,6 +161,7 @@ def simulate(
     initial=None,
     controller_parameters=None,
     locked_friction=None,
+    bank=0.0,
 ):
     """Simulate a vehicle under a steer input.
 
@@ -192,7 +193,7 @@ def simulate(
         SI) and returning a dict of commands held until the next call: ``steer`` [rad] added to ``steer``;
         ``speed`` [m/s], the speed holder's set speed; ``hold_speed`` (bool) to switch the holder; ``side_force``
         [N] and ``yaw_moment`` [N m], external loads at the CG in vehicle axes (crosswind; one per unit of a
-        combination); with wheel
+        combination); ``bank`` [rad], the road's cross slope; with wheel
         spin ``drive_torque`` and ``brake_torque`` [N m] per axle (single track) or per wheel (two-track).
         Plain Python (drivers of :mod:`vdyn.drivers`, ESC, 4WS prototypes).
         A numba-compiled controller (``@numba.njit``) runs inside the compiled loop instead:
@@ -208,6 +209,11 @@ def simulate(
         Combinations: per axle (all units' axles in file order) the friction coefficient of its locked wheels
         [-] as an input (None, a number, a callable of time or a ``(times, values)`` pair): above 0 the axle is
         braked to lock and slides with ``mu F_z`` against its contact velocity (jackknife, trailer swing).
+    bank : float
+        Cross slope of the road [rad], positive down to the right of the ground's x axis (a tilt table with its
+        right side low); two-track and articulated models. A controller may change it (command ``bank``). The
+        acceleration channels stay the motion's; the wheel loads follow the specific force (what an
+        accelerometer reads) and the road-normal gravity ``g cos(bank)``.
     wheel_spin : bool
         Add a speed and a longitudinal tread deflection per wheel (single track: per axle); every axle needs a
         tire. Combine with ``hold_speed=False`` to brake or drive by torque.
@@ -256,6 +262,8 @@ def simulate(
             raise SimulationError("locked_friction: friction coefficients are >= 0")
     if initial:
         _set_initial(setup, initial)
+    if bank:
+        _set_bank(setup, bank)
     states = np.zeros((setup.steps + 1, len(setup.state0)))
     accelerations = np.zeros((setup.steps + 1, 2))
     channels = np.zeros((setup.steps + 1, kernel.N_CHANNELS, len(setup.table)))
@@ -322,7 +330,19 @@ SIGNALS = ("x", "y", "yaw", "vx", "vy", "yaw_rate")
 
 
 #: Commands a controller may return, besides ``steer``.
-COMMANDS = ("steer", "speed", "hold_speed", "drive_torque", "brake_torque", "side_force", "yaw_moment")
+COMMANDS = ("steer", "speed", "hold_speed", "drive_torque", "brake_torque", "side_force", "yaw_moment", "bank")
+#: Largest cross slope [rad].
+MAX_BANK = math.radians(45.0)
+
+
+def _set_bank(setup, bank):
+    """Set the road's cross slope [rad] of a two-track or articulated run."""
+    bank = float(bank)
+    if setup.code == kernel.SINGLE_TRACK:
+        raise SimulationError("bank: a cross slope needs the two_track model (or a combination)")
+    if not abs(bank) <= MAX_BANK:
+        raise SimulationError(f"bank = {bank:g} rad: must be within +-{MAX_BANK:.3f} rad (45 deg)")
+    setup.params[articulated.BANK if setup.code == kernel.ARTICULATED else two_track.BANK] = bank
 
 
 def _apply(setup, command, start, stop, open_loop):
@@ -337,6 +357,8 @@ def _apply(setup, command, start, stop, open_loop):
         setup.params[set_speed] = float(command["speed"])
     if "hold_speed" in command:
         setup.params[hold] = float(bool(command["hold_speed"]))
+    if "bank" in command:
+        _set_bank(setup, command["bank"])
     for offset, name in enumerate(("side_force", "yaw_moment")):
         if name not in command:
             continue
@@ -469,7 +491,7 @@ def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel
     else:
         table, tires, extra = two_track_arrays(vehicle, wheel_spin, tire_relaxation, roll, lateral_load_transfer,
                                                road_friction)  # fmt: skip
-        params += [float(roll), float(lateral_load_transfer), *extra, *external]
+        params += [float(roll), float(lateral_load_transfer), *extra, *external, 0.0]  # level road
         if roll and method == "rk4" and extra[2] > 0:
             _check_roll_step(vehicle, dt, [math.sqrt(extra[3] / extra[2])])
         drive = np.repeat(drive / 2.0, 2, axis=1)  # open differential: equal torque to both wheels
@@ -554,7 +576,8 @@ def _articulated_setup(vehicle, speed, steer, duration, dt, hold_speed, method, 
         )
     aero = vehicle.units[0].aero
     drag = 0.5 * aero.air_density * aero.drag_area if aero else 0.0
-    params = np.array([float(hold_speed), speed, SPEED_GAIN, float(len(vehicle.units)), drag, float(rolling), *units])
+    params = np.array([float(hold_speed), speed, SPEED_GAIN, float(len(vehicle.units)), drag, float(rolling), 0.0,
+                       *units])  # fmt: skip
     code = kernel.ARTICULATED
     zeros = np.zeros((2 * steps + 1, len(table)))
     labels = [f"{int(k) + 1}_{i + 1}" for k, i in _axle_numbers(table)]
