@@ -650,7 +650,8 @@ def suite_command(
         sections.append((r, write_figures(r, folder)))
     write_report(out / "report.html", f"Handling suite: {car.name}", sections, summary)
     (out / "metrics.json").write_text("[" + ",\n".join(r.to_json() for r in results) + "]")
-    table = Table(title=f"{car.name}: handling suite ({model_name})", box=None)
+    shown = "articulated" if car.is_combination else model_name
+    table = Table(title=f"{car.name}: handling suite ({shown})", box=None)
     table.add_column("metric")
     table.add_column("value", justify="right")
     for key, value in overview.items():
