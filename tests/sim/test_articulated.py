@@ -202,3 +202,25 @@ def test_fifth_wheel_lash_decouples_small_roll_differences():
     np.testing.assert_array_equal(lashed["roll_2"], free["roll_2"])  # the twist stays inside the 0.5 rad lash
     twist = lambda r: abs(r["roll"][-1] - r["roll_2"][-1])  # noqa: E731
     assert twist(coupled) < 0.5 * twist(free)
+
+
+def test_steering_compliance_softens_the_tractors_steer_axle_as_in_closed_form():
+    stiffness, trail = 60000.0, 0.08  # N m/rad at the road wheels, m of caster trail
+    data = load_vehicle("tractor_semitrailer").model_dump(exclude_none=True)
+    steer_axle = data["units"][0]["axles"][0]
+    compliant = vehicle_from_dict({**data, "units": [
+        {**data["units"][0], "axles": [{**steer_axle, "steering_stiffness": stiffness, "mechanical_trail": trail},
+                                       *data["units"][0]["axles"][1:]]},
+        data["units"][1]]})  # fmt: skip
+    result = vdyn.simulate(compliant, speed=20.0, steer=step, duration=20.0, dt=2e-3, roll=False)
+    # the trail's moment turns the wheels back by t F / K: the axle acts with C / (1 + C t / K)
+    softened = steer_axle["cornering_stiffness"] / (1.0 + steer_axle["cornering_stiffness"] * trail / stiffness)
+    equivalent = vehicle_from_dict({**data, "units": [
+        {**data["units"][0], "axles": [{**steer_axle, "cornering_stiffness": softened},
+                                       *data["units"][0]["axles"][1:]]},
+        data["units"][1]]})  # fmt: skip
+    gains = steady_state_handling(equivalent).gains(20.0)
+    assert result["yaw_rate"][-1] / STEER == pytest.approx(gains["yaw_rate"], rel=2e-3)
+    assert result["articulation_1"][-1] / STEER == pytest.approx(gains["articulation"][0], rel=2e-3)
+    rigid = steady_state_handling(compliant).gains(20.0)
+    assert gains["yaw_rate"] < 0.97 * rigid["yaw_rate"]

@@ -34,7 +34,8 @@ come from the lever rule through the hitches. Without roll the model is the yaw-
 
 State ``(X_1, Y_1, psi_1, v_x, v_y, r_1, psi_2..psi_N, r_2..r_N)`` with the lead unit's velocity in its own
 axes (the first six entries mean what they mean for the single track), then with roll ``phi_1..phi_N,
-p_1..p_N, a'_{y,1}..a'_{y,N}``.
+p_1..p_N, a'_{y,1}..a'_{y,N}``, then with steering compliance the compliance steer of every axle (the
+two-track model's first-order lag of ``(M_z - t_m F_y) / K_s``).
 """
 
 import math
@@ -43,21 +44,23 @@ import numpy as np
 from numba import njit
 
 from vdyn.models.single_track import JIT, wheel_force
-from vdyn.models.two_track import gravity
+from vdyn.models.two_track import STEERING_LAG, gravity
 from vdyn.units import G
 
 #: Entries of the parameter vector before the units and hitches.
-HOLD, SET_SPEED, GAIN, UNITS, DRAG, ROLL, BANK = range(7)
-N_HEAD = 7
+HOLD, SET_SPEED, GAIN, UNITS, DRAG, ROLL, BANK, COMPLIANT = range(8)
+N_HEAD = 8
 #: Entries per unit: mass, yaw inertia, sprung mass, roll arm h', sprung roll inertia about its CG, roll
 #: stiffness, roll damping (sums over the unit's axles), external side force [N] and yaw moment [N m] on it.
 N_UNIT = 9
 #: Entries per hitch: position on the leading and on the trailing unit, roll coupling stiffness, roll lash,
 #: height of the coupling point above the leading and above the trailing unit's roll axis, static vertical load.
 N_HITCH = 7
-#: Columns of the axle table.
-UNIT, X, STEER, TIRES, LOAD, KIND, STIFFNESS, TRACK, GEOMETRIC, ROLL_STIFFNESS, ROLL_DAMPING, ROLL_STEER = range(12)
-N_AXLE_COLUMNS = 12
+#: Columns of the axle table (``COMPLIANCE``: the steering system's compliance [rad/(N m)], ``TRAIL`` the
+#: mechanical trail [m]).
+(UNIT, X, STEER, TIRES, LOAD, KIND, STIFFNESS, TRACK, GEOMETRIC, ROLL_STIFFNESS, ROLL_DAMPING, ROLL_STEER, TRAIL,
+ COMPLIANCE) = range(14)  # fmt: skip
+N_AXLE_COLUMNS = 14
 #: Time constant of the lateral acceleration in the load transfer [s].
 LOAD_TRANSFER_LAG = 0.01
 #: Sliding speed below which a locked wheel's friction fades (regularisation at standstill) [m/s].
@@ -172,8 +175,9 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
     columns above (geometric transfer ``G`` [kg m], roll stiffness [N m/rad] and damping [N m s/rad] of each
     axle, divided by the track in the model)."""
     n = int(p[UNITS])
-    rolling = p[ROLL] > 0.0
+    rolling, compliant = p[ROLL] > 0.0, p[COMPLIANT] > 0.0
     size = 2 + n + (n if rolling else 0)
+    compliance_at = 4 + 2 * n + (3 * n if rolling else 0)
     yaw, rates, roll, roll_rates = _coordinates(state, n, rolling)
     c1, s1 = math.cos(yaw[0]), math.sin(yaw[0])
     vx, vy = state[3], state[4]
@@ -198,6 +202,8 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
         body_x = ground_x * ck + ground_y * sk
         body_y = -ground_x * sk + ground_y * ck + rates[k] * axles[i, X]
         delta_i = axles[i, STEER] * delta + axles[i, ROLL_STEER] * roll[k]
+        if compliant:
+            delta_i += state[compliance_at + i]
         c, s = math.cos(delta_i), math.sin(delta_i)
         v_long, v_lat = body_x * c + body_y * s, -body_x * s + body_y * c
         alpha = math.atan2(v_lat, abs(v_long))
@@ -221,6 +227,9 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
         forces[k, 0] += unit_x * ck - unit_y * sk
         forces[k, 1] += unit_x * sk + unit_y * ck
         moments[k] += axles[i, X] * unit_y + mz
+        if compliant:  # the steering yields to the kingpin moment of the aligning moment and the trail
+            target = (mz - axles[i, TRAIL] * fy) * axles[i, COMPLIANCE]
+            dstate[compliance_at + i] = (target - state[compliance_at + i]) / STEERING_LAG
         out[0, i], out[1, i], out[2, i], out[3, i] = out[4, i] + out[5, i], fy, mz, alpha
     mass_total = 0.0
     for k in range(n):

@@ -288,8 +288,9 @@ def articulated_arrays(vehicle: Vehicle, roll=False):
             else:
                 kind, stiffness = single_track.AXLE_STIFFNESS, axle.cornering_stiffness
                 left = right = np.zeros(VECTOR_LENGTH)
+            compliance = 1.0 / axle.steering_stiffness if axle.steering_stiffness and axle.steer else 0.0
             rows.append([k, axle.x, axle.steer, axle.tire_count, unit_loads[i], kind, stiffness, axle.track or 1.0,
-                         *entries[i], axle.roll_steer])  # fmt: skip
+                         *entries[i], axle.roll_steer, axle.mechanical_trail, compliance])  # fmt: skip
             tires += [left, right]
         bodies += [unit.mass, unit.yaw_inertia, *body_entries, 0.0, 0.0]  # no external loads until commanded
     joints = []
@@ -308,7 +309,8 @@ def initial_state(model, p, table, speed):
     if model == ARTICULATED:
         units = int(p[articulated.UNITS])
         roll_states = 3 * units if p[articulated.ROLL] > 0 else 0
-        return np.array([0.0, 0.0, 0.0, speed, 0.0, 0.0] + [0.0] * (2 * (units - 1) + roll_states))
+        compliance_states = table.shape[0] if p[articulated.COMPLIANT] > 0 else 0
+        return np.array([0.0, 0.0, 0.0, speed, 0.0, 0.0] + [0.0] * (2 * (units - 1) + roll_states + compliance_states))
     state = [0.0, 0.0, 0.0, speed, 0.0, 0.0] + [0.0] * (4 if model == TWO_TRACK else 1)
     rows = table.shape[0]
     radius = table[:, two_track.RADIUS if model == TWO_TRACK else 7]

@@ -576,8 +576,9 @@ def _articulated_setup(vehicle, speed, steer, duration, dt, hold_speed, method, 
         )
     aero = vehicle.units[0].aero
     drag = 0.5 * aero.air_density * aero.drag_area if aero else 0.0
+    compliant = float(bool(np.any(table[:, articulated.COMPLIANCE] > 0)))
     params = np.array([float(hold_speed), speed, SPEED_GAIN, float(len(vehicle.units)), drag, float(rolling), 0.0,
-                       *units])  # fmt: skip
+                       compliant, *units])  # fmt: skip
     code = kernel.ARTICULATED
     zeros = np.zeros((2 * steps + 1, len(table)))
     labels = [f"{int(k) + 1}_{i + 1}" for k, i in _axle_numbers(table)]
@@ -783,8 +784,9 @@ def _run_batch(ready, dt):
     tire_rows = max(len(setup.tires) for setup in ready)
     tires = np.zeros((n, tire_rows, VECTOR_LENGTH))
     params = np.array([setup.params for setup in ready])
-    if code == kernel.TWO_TRACK:  # one state layout for all: compliance states where any variant has them
-        params[:, two_track.COMPLIANT] = params[:, two_track.COMPLIANT].max()
+    if code in (kernel.TWO_TRACK, kernel.ARTICULATED):  # one state layout: compliance states if any variant has them
+        flag = two_track.COMPLIANT if code == kernel.TWO_TRACK else articulated.COMPLIANT
+        params[:, flag] = params[:, flag].max()
     for v, setup in enumerate(ready):
         table[v, : len(setup.table)] = setup.table
         tires[v, : len(setup.tires)] = setup.tires
