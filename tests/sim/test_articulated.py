@@ -224,3 +224,36 @@ def test_steering_compliance_softens_the_tractors_steer_axle_as_in_closed_form()
     assert result["articulation_1"][-1] / STEER == pytest.approx(gains["articulation"][0], rel=2e-3)
     rigid = steady_state_handling(compliant).gains(20.0)
     assert gains["yaw_rate"] < 0.97 * rigid["yaw_rate"]
+
+
+def test_braking_shifts_the_axle_loads_as_the_statics_of_the_decelerating_units():
+    vehicle = load_vehicle("tractor_semitrailer")  # fifth wheel 1.2 m high
+    mu = 0.6
+    result = vdyn.simulate(vehicle, speed=25.0, duration=1.5, dt=2e-3, hold_speed=False,
+                           locked_friction=[mu] * 6)  # every wheel locked: a = -mu g  # fmt: skip
+    at = int(np.argmax(result.time >= 1.0))
+    tractor, trailer = vehicle.units
+    hitch = vehicle.hitches[0]
+    a = -mu * G
+    x1 = tractor.axles[0].x
+    x2 = np.mean([axle.x for axle in tractor.axles[1:]])
+    x3 = np.mean([axle.x for axle in trailer.axles])
+    # unknowns: steer axle, drive tandem, trailer tridem, kingpin load, hitch force on the trailer (forward);
+    # moments about each unit's ground point under its CG, positive front down, inertia -m a at the CG height
+    equations = np.array([
+        [0, 0, 1, 1, 0],                                   # trailer: vertical
+        [0, 0, -mu, 0, 1],                                 # trailer: longitudinal (its wheels slide at mu)
+        [0, 0, -x3, -hitch.x_trailing, hitch.height],      # trailer: pitch
+        [1, 1, 0, -1, 0],                                  # tractor: vertical
+        [-x1, -x2, 0, hitch.x_leading, -hitch.height],     # tractor: pitch
+    ])  # fmt: skip
+    rhs = np.array([trailer.mass * G, trailer.mass * a, trailer.cg_height * trailer.mass * a, tractor.mass * G,
+                    tractor.cg_height * tractor.mass * a])  # fmt: skip
+    steer, drive, tridem, kingpin, _ = np.linalg.solve(equations, rhs)
+    loads = {f"{k}_{i}": result[f"fz_{k}_{i}"][at] for k, i in ((1, 1), (1, 2), (1, 3), (2, 1), (2, 2), (2, 3))}
+    assert result["longitudinal_acceleration"][at] == pytest.approx(a, rel=2e-3)
+    assert loads["1_1"] == pytest.approx(steer, rel=3e-3)
+    assert loads["1_2"] + loads["1_3"] == pytest.approx(drive, rel=3e-3)
+    assert loads["2_1"] + loads["2_2"] + loads["2_3"] == pytest.approx(tridem, rel=3e-3)
+    static = static_loads(vehicle).axles
+    assert loads["1_1"] > 1.3 * static[0][0]  # the steer axle gains a third and more

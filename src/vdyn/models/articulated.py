@@ -35,7 +35,10 @@ come from the lever rule through the hitches. Without roll the model is the yaw-
 State ``(X_1, Y_1, psi_1, v_x, v_y, r_1, psi_2..psi_N, r_2..r_N)`` with the lead unit's velocity in its own
 axes (the first six entries mean what they mean for the single track), then with roll ``phi_1..phi_N,
 p_1..p_N, a'_{y,1}..a'_{y,N}``, then with steering compliance the compliance steer of every axle (the
-two-track model's first-order lag of ``(M_z - t_m F_y) / K_s``).
+two-track model's first-order lag of ``(M_z - t_m F_y) / K_s``), then with longitudinal load transfer the
+lagged longitudinal specific force of every unit and longitudinal force of every hitch, whose load changes
+per axle (:func:`vdyn.params.static.pitch_coefficients`, the lever rule through the hitches) follow the
+parameter vector's hitch entries.
 """
 
 import math
@@ -48,8 +51,8 @@ from vdyn.models.two_track import STEERING_LAG, gravity
 from vdyn.units import G
 
 #: Entries of the parameter vector before the units and hitches.
-HOLD, SET_SPEED, GAIN, UNITS, DRAG, ROLL, BANK, COMPLIANT = range(8)
-N_HEAD = 8
+HOLD, SET_SPEED, GAIN, UNITS, DRAG, ROLL, BANK, COMPLIANT, PITCH = range(9)
+N_HEAD = 9
 #: Entries per unit: mass, yaw inertia, sprung mass, roll arm h', sprung roll inertia about its CG, roll
 #: stiffness, roll damping (sums over the unit's axles), external side force [N] and yaw moment [N m] on it.
 N_UNIT = 9
@@ -175,9 +178,12 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
     columns above (geometric transfer ``G`` [kg m], roll stiffness [N m/rad] and damping [N m s/rad] of each
     axle, divided by the track in the model)."""
     n = int(p[UNITS])
-    rolling, compliant = p[ROLL] > 0.0, p[COMPLIANT] > 0.0
+    rolling, compliant, pitching = p[ROLL] > 0.0, p[COMPLIANT] > 0.0, p[PITCH] > 0.0
     size = 2 + n + (n if rolling else 0)
     compliance_at = 4 + 2 * n + (3 * n if rolling else 0)
+    pitch_at = compliance_at + (axles.shape[0] if compliant else 0)
+    inputs = 2 * n - 1  # the units' longitudinal specific forces and the hitches' longitudinal forces, lagged
+    coefficients_at = N_HEAD + N_UNIT * n + N_HITCH * (n - 1)
     yaw, rates, roll, roll_rates = _coordinates(state, n, rolling)
     c1, s1 = math.cos(yaw[0]), math.sin(yaw[0])
     vx, vy = state[3], state[4]
@@ -215,7 +221,11 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
         sliding = brake[i]  # friction coefficient of a locked axle, 0 while it rolls
         speed = math.sqrt(v_long * v_long + v_lat * v_lat + LOCK_SPEED * LOCK_SPEED)
         for side in range(2):  # left (0) and right (1), each with its own load
-            load = max(0.5 * axles[i, LOAD] * normal / G + (transfer if side == 1 else -transfer), 0.0)
+            load = 0.5 * axles[i, LOAD] * normal / G + (transfer if side == 1 else -transfer)
+            if pitching:  # longitudinal transfer: the lever rule of the lagged inertia and hitch forces
+                for q in range(inputs):
+                    load += 0.5 * p[coefficients_at + inputs * i + q] * state[pitch_at + q]
+            load = max(load, 0.0)
             if sliding > 0.0:  # locked wheels slide: friction opposing the contact point's velocity
                 fx, fy = fx - sliding * load * v_long / speed, fy - sliding * load * v_lat / speed
             else:
@@ -297,6 +307,22 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
     for k in range(1, n):
         dstate[5 + k] = rates[k]
         dstate[5 + n - 1 + k] = rhs[2 + k]
+    if pitching:  # each unit's longitudinal specific force; the hitch forces from the units behind them
+        pull_x = pull_y = 0.0
+        for k in range(n - 1, -1, -1):
+            ax_k, ay_k = centripetal[k, 0], centripetal[k, 1]
+            for col in range(size):
+                ax_k += jac[k, 0, col] * rhs[col]
+                ay_k += jac[k, 1, col] * rhs[col]
+            ck, sk = math.cos(yaw[k]), math.sin(yaw[k])
+            mass = _unit(p, k, 0)
+            specific = ax_k * ck + (ay_k - slope) * sk
+            dstate[pitch_at + k] = (specific - state[pitch_at + k]) / LOAD_TRANSFER_LAG
+            if k > 0:  # the force on unit k from unit k-1 carries unit k and those behind it
+                pull_x += mass * ax_k - forces[k, 0]
+                pull_y += mass * (ay_k - slope) - forces[k, 1]
+                hitch = pull_x * ck + pull_y * sk
+                dstate[pitch_at + n + k - 1] = (hitch - state[pitch_at + n + k - 1]) / LOAD_TRANSFER_LAG
     if rolling:
         base = 4 + 2 * n
         for k in range(n):

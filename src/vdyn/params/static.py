@@ -55,6 +55,17 @@ def static_loads(vehicle: Vehicle, spacing: float = GROUP_SPACING) -> StaticLoad
     and, for a trailing unit, on its front hitch; it carries the hitch load of the unit behind it. A unit with
     exactly two supports is statically determinate; otherwise its loads (and those ahead of it) are None.
     """
+    units = vehicle.units
+    return lever_rule(vehicle, [unit.mass * G for unit in units], [0.0] * len(units), [0.0] * len(vehicle.hitches),
+                      spacing)  # fmt: skip
+
+
+def lever_rule(vehicle: Vehicle, weights, moments, hitch_forces, spacing: float = GROUP_SPACING) -> StaticLoads:
+    """Axle and hitch loads [N] of the chain under each unit's downward load ``weights[k]`` [N] at its CG, pitch
+    moment ``moments[k]`` [N m] (positive front down) and the longitudinal hitch forces ``hitch_forces[j]`` [N]
+    (on unit ``j+1`` from unit ``j``, forward positive) at the hitches' ``height``; supports and sharing as in
+    :func:`static_loads`, which is the case of the weights alone. Linear in the loads: with zero weights it
+    gives the load changes of a pitch moment or a hitch force."""
     n = len(vehicle.units)
     axle_loads: list = [[None] * len(unit.axles) for unit in vehicle.units]
     hitch_loads: list = [None] * (n - 1)
@@ -63,16 +74,20 @@ def static_loads(vehicle: Vehicle, spacing: float = GROUP_SPACING) -> StaticLoad
         unit = vehicle.units[j]
         groups = axle_groups(unit, spacing)
         supports = [float(np.mean([unit.axles[i].x for i in group])) for group in groups]
+        moment = moments[j]
         if j > 0:
             supports.append(vehicle.hitches[j - 1].x_trailing)
+            moment += (vehicle.hitches[j - 1].height or 0.0) * hitch_forces[j - 1]
+        if j < n - 1:
+            moment -= (vehicle.hitches[j].height or 0.0) * hitch_forces[j]
         if carried is None or len(supports) != 2 or supports[0] == supports[1]:
             carried = None
             continue
-        forces = [(unit.mass * G, 0.0)]
+        forces = [(weights[j], 0.0)]
         if j < n - 1:
             forces.append((carried, vehicle.hitches[j].x_leading))
         first, second = supports
-        load_first = sum(f * (x - second) for f, x in forces) / (first - second)
+        load_first = (sum(f * (x - second) for f, x in forces) + moment) / (first - second)
         reactions = [load_first, sum(f for f, _ in forces) - load_first]
         for group, load in zip(groups, reactions, strict=False):
             for i in group:
@@ -81,6 +96,26 @@ def static_loads(vehicle: Vehicle, spacing: float = GROUP_SPACING) -> StaticLoad
             hitch_loads[j - 1] = reactions[-1]
             carried = reactions[-1]
     return StaticLoads(axle_loads, hitch_loads)
+
+
+def pitch_coefficients(vehicle: Vehicle, spacing: float = GROUP_SPACING):
+    """Axle load changes [N] per unit input (``n_axles x (2 n - 1)``, axles of all units in file order): per unit
+    ``k`` of a longitudinal specific force of 1 m/s^2 at its CG height (its inertia ``-m_k h_k`` front down),
+    then per hitch of a longitudinal force of 1 N at its height. None when a unit's loads are indeterminate or a
+    CG or hitch height is missing (no longitudinal load transfer then)."""
+    units, hitches = vehicle.units, vehicle.hitches
+    if any(unit.cg_height is None for unit in units) or any(hitch.height is None for hitch in hitches):
+        return None
+    inputs = len(units) + len(hitches)
+    columns = []
+    for q in range(inputs):
+        moments = [-unit.mass * unit.cg_height if k == q else 0.0 for k, unit in enumerate(units)]
+        forces = [1.0 if len(units) + j == q else 0.0 for j in range(len(hitches))]
+        loads = lever_rule(vehicle, [0.0] * len(units), moments, forces, spacing).axles
+        if any(load is None for unit_loads in loads for load in unit_loads):
+            return None
+        columns.append([load for unit_loads in loads for load in unit_loads])
+    return np.array(columns).T
 
 
 #: Default tire width added to the widest track for the body width [m], and default total overhang [m].

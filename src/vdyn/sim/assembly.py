@@ -8,7 +8,7 @@ import numpy as np
 from vdyn.errors import ModelError
 from vdyn.models import articulated, single_track, two_track
 from vdyn.params.schema import Unit, Vehicle
-from vdyn.params.static import axle_groups, static_loads
+from vdyn.params.static import axle_groups, pitch_coefficients, static_loads
 from vdyn.sim.kernel import ARTICULATED, SINGLE_TRACK, TWO_TRACK
 from vdyn.tires.compiled import VECTOR_LENGTH, compiled_tire, with_friction
 from vdyn.tires.magic_formula import MagicFormulaTire
@@ -267,7 +267,9 @@ def _roll_entries(unit, loads, where):
 def articulated_arrays(vehicle: Vehicle, roll=False):
     """Axle table (all units' axles, :data:`vdyn.models.articulated.N_AXLE_COLUMNS` columns), packed tires (2 per
     axle), and the units' and hitches' entries of the parameter vector (``N_UNIT`` per unit, ``N_HITCH`` per
-    hitch). With ``roll`` the vehicle needs the roll keys (:func:`has_roll_data`)."""
+    hitch), then the longitudinal load transfer's coefficients where the CG and hitch heights are given
+    (:func:`vdyn.params.static.pitch_coefficients`). With ``roll`` the vehicle needs the roll keys
+    (:func:`has_roll_data`)."""
     static = static_loads(vehicle)
     rows, tires, bodies, roll_axes = [], [], [], []
     for k, unit in enumerate(vehicle.units):
@@ -300,7 +302,9 @@ def articulated_arrays(vehicle: Vehicle, roll=False):
         )
         joints += [hitch.x_leading, hitch.x_trailing, hitch.roll_stiffness or 0.0, hitch.roll_lash, lead, trail,
                    static.hitches[j] or 0.0]  # fmt: skip
-    return np.array(rows, dtype=float), np.array(tires), bodies + joints
+    coefficients = pitch_coefficients(vehicle)
+    pitch = [] if coefficients is None else coefficients.ravel().tolist()
+    return np.array(rows, dtype=float), np.array(tires), bodies + joints + pitch
 
 
 def initial_state(model, p, table, speed):
@@ -310,7 +314,9 @@ def initial_state(model, p, table, speed):
         units = int(p[articulated.UNITS])
         roll_states = 3 * units if p[articulated.ROLL] > 0 else 0
         compliance_states = table.shape[0] if p[articulated.COMPLIANT] > 0 else 0
-        return np.array([0.0, 0.0, 0.0, speed, 0.0, 0.0] + [0.0] * (2 * (units - 1) + roll_states + compliance_states))
+        pitch_states = 2 * units - 1 if p[articulated.PITCH] > 0 else 0
+        extra = roll_states + compliance_states + pitch_states
+        return np.array([0.0, 0.0, 0.0, speed, 0.0, 0.0] + [0.0] * (2 * (units - 1) + extra))
     state = [0.0, 0.0, 0.0, speed, 0.0, 0.0] + [0.0] * (4 if model == TWO_TRACK else 1)
     rows = table.shape[0]
     radius = table[:, two_track.RADIUS if model == TWO_TRACK else 7]

@@ -577,14 +577,16 @@ def _articulated_setup(vehicle, speed, steer, duration, dt, hold_speed, method, 
     aero = vehicle.units[0].aero
     drag = 0.5 * aero.air_density * aero.drag_area if aero else 0.0
     compliant = float(bool(np.any(table[:, articulated.COMPLIANCE] > 0)))
-    params = np.array([float(hold_speed), speed, SPEED_GAIN, float(len(vehicle.units)), drag, float(rolling), 0.0,
-                       compliant, *units])  # fmt: skip
+    n = len(vehicle.units)
+    pitch = float(len(units) > articulated.N_UNIT * n + articulated.N_HITCH * (n - 1))  # coefficients appended
+    params = np.array([float(hold_speed), speed, SPEED_GAIN, float(n), drag, float(rolling), 0.0, compliant, pitch,
+                       *units])  # fmt: skip
     code = kernel.ARTICULATED
     zeros = np.zeros((2 * steps + 1, len(table)))
     labels = [f"{int(k) + 1}_{i + 1}" for k, i in _axle_numbers(table)]
     metadata = {"vehicle": vehicle.name, "model": "articulated", "roll": rolling, "speed": speed, "duration": duration,
                 "dt": dt,
-                "method": method, "hold_speed": hold_speed, "load_transfer": False, "vdyn_version": __version__,
+                "method": method, "hold_speed": hold_speed, "load_transfer": bool(pitch), "vdyn_version": __version__,
                 "tires": [axle.tire.model if axle.tire else "axle cornering stiffness"
                           for unit in vehicle.units for axle in unit.axles]}  # fmt: skip
     return _Setup(vehicle=vehicle, code=code, steps=steps, dt=dt, steer=_input_samples(steer, dt, steps), drive=zeros,
