@@ -133,4 +133,5 @@ def test_low_speed_offtracking_equals_the_no_slip_kinematics(name):
     within = (nearest > 0) & (nearest < len(front_x) - 1)
     expected = float(np.max(distance[within]))
     assert result.metrics["low_speed_offtracking"] == pytest.approx(expected, rel=0.01)
+    assert result.metrics["kinematic_offtracking"] == pytest.approx(expected, rel=0.005)  # vdyn's own tractrix
     assert expected > 2.0

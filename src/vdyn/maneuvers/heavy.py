@@ -12,6 +12,7 @@ from vdyn.errors import SimulationError
 from vdyn.maneuvers.base import Maneuver, Option
 from vdyn.maneuvers.transient import amplitude_for, scaled_to
 from vdyn.maneuvers.turn import circle_run
+from vdyn.metrics.offtracking import kinematic_poses
 from vdyn.params.static import body, unit_extent
 from vdyn.sim import simulate
 from vdyn.sim.assembly import has_roll_data
@@ -24,20 +25,26 @@ def _rear_unit(vehicle):
     return f"_{len(vehicle.units)}" if vehicle.is_combination else ""
 
 
-def _axle_paths(vehicle, result):
+def _unit_poses(vehicle, result):
+    """Each unit's CG position [m] and yaw [rad] over time, ``(x, y, yaw)`` per unit."""
+    suffixes = [""] + [f"_{k}" for k in range(2, len(vehicle.units) + 1)]
+    return [(result[f"x{s}"], result[f"y{s}"], result[f"yaw{s}"]) for s in suffixes]
+
+
+def _point(pose, x, lateral=0.0):
+    """Ground position ``(x, y)`` [m] over time of the point ``x`` ahead of and ``lateral`` left of the CG of the
+    unit at ``pose``."""
+    cx, cy, yaw = pose
+    c, s = np.cos(yaw), np.sin(yaw)
+    return cx + x * c - lateral * s, cy + x * s + lateral * c
+
+
+def _axle_paths(vehicle, poses):
     """Ground paths ``(x, y)`` [m] over time of the lead unit's foremost axle centre and of the rearmost unit's
     rearmost axle centre."""
     front_x = max(axle.x for axle in vehicle.units[0].axles)
     rear_x = min(axle.x for axle in vehicle.units[-1].axles)
-    return _ground_point(result, "", front_x), _ground_point(result, _rear_unit(vehicle), rear_x)
-
-
-def _ground_point(result, suffix, x, lateral=0.0):
-    """Ground position ``(x, y)`` [m] over time of the point ``x`` ahead of and ``lateral`` left of the CG of the
-    unit whose channels end in ``suffix``."""
-    yaw = result[f"yaw{suffix}"]
-    c, s = np.cos(yaw), np.sin(yaw)
-    return result[f"x{suffix}"] + x * c - lateral * s, result[f"y{suffix}"] + x * s + lateral * c
+    return _point(poses[0], front_x), _point(poses[-1], rear_x)
 
 
 #: Spacing of the points kept of a ground path for the offtracking measures [m].
@@ -193,7 +200,7 @@ class RearwardAmplification(Maneuver):
         lead_peak = peak(result)
         suffix = _rear_unit(vehicle)
         rear_peak = float(np.max(np.abs(result[f"lateral_acceleration{suffix}"])))
-        (front_x, front_y), (rear_x, rear_y) = _axle_paths(vehicle, result)
+        (front_x, front_y), (rear_x, rear_y) = _axle_paths(vehicle, _unit_poses(vehicle, result))
         offset = float(front_y[-1])  # the lane change's lateral offset of the steer axle
         overshoot = float(np.max(np.sign(offset) * (rear_y - offset))) if offset else 0.0
         metrics = {"rearward_amplification": rear_peak / lead_peak, "lead_peak_lateral_acceleration": lead_peak,
@@ -209,7 +216,8 @@ class LowSpeedOfftracking(Maneuver):
     path width the largest distance inside the path of the lead unit's outer front corner of any unit's inner
     side at its axles (body width: ``width``, default the widest track plus a tire). Both are measured to the
     nearest point of the path, so radially on the arc, over the whole run (long combinations cut in most after
-    the steer axle has left the arc)."""
+    the steer axle has left the arc). The same measures of the no-slip kinematics along the steer axle's path
+    (:mod:`vdyn.metrics.offtracking`) are ``kinematic_offtracking`` and ``kinematic_swept_path_width``."""
 
     name = "low-speed-offtracking"
     title = "Low-speed offtracking and swept path (90 degree turn)"
@@ -236,20 +244,30 @@ class LowSpeedOfftracking(Maneuver):
         distance = 2 * length + 20.0 + radius * math.pi / 2
         result = simulate(vehicle, model=model, speed=speed, controller=driver, duration=distance / speed, dt=o["dt"])
         progress(1, 1)
-        front, rear = (_thinned(*points) for points in _axle_paths(vehicle, result))
-        outer = Polyline(*_thinned(*_ground_point(result, "", unit_extent(vehicle, 0)[0], -body(lead).width / 2)))
-        offtracking = float(np.nanmax(Polyline(*front).offsets(*rear)))
-        swept = 0.0
-        for k, unit in enumerate(vehicle.units):
-            suffix = f"_{k + 1}" if vehicle.is_combination and k else ""
-            for axle in unit.axles:
-                inner = _thinned(*_ground_point(result, suffix, axle.x, body(unit).width / 2))
-                swept = max(swept, float(np.nanmax(outer.offsets(*inner))))
-        metrics = {"low_speed_offtracking": max(offtracking, 0.0), "swept_path_width": swept,
+        poses = _unit_poses(vehicle, result)
+        offtracking, swept = _low_speed_measures(vehicle, poses)
+        front = _axle_paths(vehicle, poses)[0]
+        kinematic = _low_speed_measures(vehicle, kinematic_poses(vehicle, *front, float(result["yaw"][0])))
+        metrics = {"low_speed_offtracking": offtracking, "swept_path_width": swept,
+                   "kinematic_offtracking": kinematic[0], "kinematic_swept_path_width": kinematic[1],
                    "turn_radius_axle": radius,
                    "max_articulation_deg": max((float(np.max(np.abs(result[f"articulation_{j}"]))) / DEG
                                                 for j in range(1, len(vehicle.units))), default=0.0)}  # fmt: skip
         return {"turn": result}, metrics, ["the steer axle's centre is driven by a Stanley path follower"]
+
+
+def _low_speed_measures(vehicle, poses):
+    """Offtracking and swept path width [m] (see :class:`LowSpeedOfftracking`) of the units at ``poses``."""
+    lead = vehicle.units[0]
+    front, rear = (_thinned(*points) for points in _axle_paths(vehicle, poses))
+    outer = Polyline(*_thinned(*_point(poses[0], unit_extent(vehicle, 0)[0], -body(lead).width / 2)))
+    offtracking = float(np.nanmax(Polyline(*front).offsets(*rear)))
+    swept = 0.0
+    for pose, unit in zip(poses, vehicle.units, strict=True):
+        for axle in unit.axles:
+            inner = _thinned(*_point(pose, axle.x, body(unit).width / 2))
+            swept = max(swept, float(np.nanmax(outer.offsets(*inner))))
+    return max(offtracking, 0.0), swept
 
 
 #: Peak pairs (one period apart) averaged for the yaw damping ratio.
