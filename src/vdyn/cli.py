@@ -262,24 +262,24 @@ def check(vehicle: VehicleArg):
             f"wheelbase {wheelbase(unit):.3f} m"
         )
         table = Table(box=None)
-        for column in ("axle", "x [m]", "C [kN/rad]", "steer [-]", "static load [kN]", "[t]", "tires"):
+        suspension = any(axle.roll_stiffness is not None for axle in unit.axles)
+        columns = ("axle", "x [m]", "C [kN/rad]", "steer [-]", "static load [kN]", "[t]", "tires")
+        for column in columns + (("roll stiffness [kN m/rad]", "lateral stiffness [kN/m]") if suspension else ()):
             table.add_column(column, justify="right")
         for i, axle in enumerate(unit.axles):
             load = loads.axles[j][i]
-            table.add_row(
-                axle.name or str(i + 1),
-                f"{axle.x:+.3f}",
-                f"{axle.cornering_stiffness / 1e3:g}",
-                f"{axle.steer:g}",
-                _fmt(load, 1e-3, 4),
-                _fmt(load, 1 / (1e3 * G), 4),
-                _tire_label(axle),
-            )
+            cells = [axle.name or str(i + 1), f"{axle.x:+.3f}", f"{axle.cornering_stiffness / 1e3:g}",
+                     f"{axle.steer:g}", _fmt(load, 1e-3, 4), _fmt(load, 1 / (1e3 * G), 4),
+                     _tire_label(axle)]  # fmt: skip
+            if suspension:  # given, or from the supplier terms of its suspension
+                cells += [_fmt(axle.roll_stiffness, 1e-3, 4), _fmt(axle.lateral_stiffness, 1e-3, 4)]
+            table.add_row(*cells)
         console.print(table)
     for k, hitch in enumerate(model.hitches):
         console.print(
             f"hitch {k + 1} ({hitch.name or hitch.kind or 'hitch'}): {hitch.x_leading:+.3f} m on unit {k + 1}, "
             f"{hitch.x_trailing:+.3f} m on unit {k + 2}; static load {_fmt(loads.hitches[k], 1e-3, 4)} kN"
+            + (f", {hitch.height:g} m high" if hitch.height else "")
         )
     console.print(f"effective wheelbase (steady turning, lead unit): {handling.effective_wheelbase:.4f} m")
 

@@ -27,6 +27,7 @@ def rigid_truck(roll_stiffness_per_load, shift_per_g=0.0):
         axle |= {"track": 1.9, "unsprung_mass": 0.0, "roll_centre_height": 0.6,
                  "roll_stiffness": roll_stiffness_per_load * load}  # fmt: skip
         axle.pop("lateral_stiffness", None)
+        axle.pop("suspension", None)  # the roll stiffness given here instead
         if shift_per_g:
             axle["lateral_stiffness"] = load / shift_per_g
     return vehicle_from_dict(data)
