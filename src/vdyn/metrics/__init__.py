@@ -3,6 +3,7 @@
 from vdyn.metrics.esc import sine_with_dwell_metrics, sine_with_dwell_verdict
 from vdyn.metrics.frequency import FrequencyResponseEstimate, frequency_response_estimate
 from vdyn.metrics.lane_change import Lane, cone_hits, cone_positions, iso_3888_1_lanes, iso_3888_2_lanes
+from vdyn.metrics.offtracking import kinematic_poses
 from vdyn.metrics.steady import SteadyStateGradients, steady_state_gradients, two_speed_understeer_gradient
 from vdyn.metrics.transient import StepMetrics, step_metrics, step_steer_metrics, time_origin
 
@@ -16,6 +17,7 @@ __all__ = [
     "frequency_response_estimate",
     "iso_3888_1_lanes",
     "iso_3888_2_lanes",
+    "kinematic_poses",
     "sine_with_dwell_metrics",
     "sine_with_dwell_verdict",
     "steady_state_gradients",
