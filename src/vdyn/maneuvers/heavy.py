@@ -155,7 +155,9 @@ class TiltTable(Maneuver):
         progress(1, 1)
         at = _all_lifted(vehicle, result)
         if at is None:
-            return {"tilt": result}, {"static_rollover_threshold_g": None}, ["no wheel lift within the tilt"]
+            reached = min(rate * float(result.time[-1]), MAX_BANK)
+            note = f"no wheel lift up to {reached / DEG:.1f} deg of tilt (tan = {math.tan(reached):.3f})"
+            return {"tilt": result}, {"static_rollover_threshold_g": None}, [note]
         angle = min(rate * float(result.time[at]), MAX_BANK)
         metrics = {"static_rollover_threshold_g": math.tan(angle), "tilt_angle_deg": angle / DEG,
                    "roll_at_threshold_deg": float(result["roll"][at]) / DEG}  # fmt: skip
