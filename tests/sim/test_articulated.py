@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import vdyn
+from vdyn.errors import SimulationError
 from vdyn.linear import critical_speed, steady_state_handling
 from vdyn.params import load_vehicle, vehicle_from_dict
 from vdyn.params.static import static_loads
@@ -257,3 +258,49 @@ def test_braking_shifts_the_axle_loads_as_the_statics_of_the_decelerating_units(
     assert loads["2_1"] + loads["2_2"] + loads["2_3"] == pytest.approx(tridem, rel=3e-3)
     static = static_loads(vehicle).axles
     assert loads["1_1"] > 1.3 * static[0][0]  # the steer axle gains a third and more
+
+
+def _on_fiala_tires(name, mu=0.8):
+    """A bundled combination with a Fiala tire on every axle (its cornering stiffness kept) and wheel data."""
+    data = load_vehicle(name).model_dump(exclude_none=True)
+    loads = static_loads(vehicle_from_dict(data)).axles
+    for unit, unit_loads in zip(data["units"], loads, strict=True):
+        for axle, load in zip(unit["axles"], unit_loads, strict=True):
+            tires = 2 * axle.get("tires_per_side", 1)
+            axle["tire"] = {"model": "fiala", "cornering_stiffness": axle.pop("cornering_stiffness") / tires,
+                            "slip_stiffness": 12.0 * load / tires, "mu": mu, "half_length": 0.1,
+                            "relaxation_length_x": 0.3}  # fmt: skip
+            axle |= {"wheel_radius": 0.5, "wheel_inertia": 15.0}
+    return vehicle_from_dict(data)
+
+
+def test_brake_torques_decelerate_a_combination_as_its_inertia_says():
+    vehicle = _on_fiala_tires("tractor_semitrailer")
+    torque = 6000.0  # N m on each of the six axles: far from locking
+    result = vdyn.simulate(vehicle, speed=25.0, duration=3.0, dt=1e-3, hold_speed=False, wheel_spin=True,
+                           brake_torque=[torque] * 6)  # fmt: skip
+    assert result.metadata["wheel_spin"] and result.events == []
+    mass = sum(unit.mass for unit in vehicle.units)
+    tires = sum(axle.tire_count for unit in vehicle.units for axle in unit.axles)
+    spin = tires * 15.0 / 0.5**2  # the wheels' spin inertia, reduced to the road
+    expected = -6 * torque / 0.5 / (mass + spin)  # m a = -sum T / R, the wheels decelerating with the vehicle
+    at = result.time > 1.0
+    assert np.mean(result["longitudinal_acceleration"][at]) == pytest.approx(expected, rel=0.01)
+    slip = result["slip_ratio_1_2"][at]
+    assert np.all(slip < 0.0) and np.all(slip > -0.05)  # braking slip, small
+    # the longitudinal load transfer shifts load forward onto the steer axle
+    assert np.mean(result["fz_1_1"][at]) > static_loads(vehicle).axles[0][0] * 1.05
+
+
+def test_locking_brakes_with_wheel_spin_decelerate_at_the_sliding_friction():
+    vehicle = _on_fiala_tires("tractor_semitrailer", mu=0.7)
+    result = vdyn.simulate(vehicle, speed=25.0, duration=2.0, dt=1e-3, hold_speed=False, wheel_spin=True,
+                           brake_torque=[60000.0] * 6)  # fmt: skip
+    at = (result.time > 0.5) & (result.time < 1.5)
+    assert np.all(result["slip_ratio_2_1"][at] < -0.9)  # the wheels lock (held just above zero spin)
+    # the locked-wheel model on the same vehicle: the same deceleration, mu g
+    locked = vdyn.simulate(vehicle, speed=25.0, duration=2.0, dt=1e-3, hold_speed=False, locked_friction=[0.7] * 6)
+    assert np.mean(result["longitudinal_acceleration"][at]) == pytest.approx(-0.7 * G, rel=0.02)
+    assert np.mean(locked["longitudinal_acceleration"][at]) == pytest.approx(-0.7 * G, rel=0.01)
+    with pytest.raises(SimulationError, match="locked_friction"):
+        vdyn.simulate(vehicle, duration=0.1, wheel_spin=True, locked_friction=[0.7] * 6)

@@ -38,7 +38,8 @@ p_1..p_N, a'_{y,1}..a'_{y,N}``, then with steering compliance the compliance ste
 two-track model's first-order lag of ``(M_z - t_m F_y) / K_s``), then with longitudinal load transfer the
 lagged longitudinal specific force of every unit and longitudinal force of every hitch, whose load changes
 per axle (:func:`vdyn.params.static.pitch_coefficients`, the lever rule through the hitches) follow the
-parameter vector's hitch entries.
+parameter vector's hitch entries, then with wheel spin the spin of every axle's wheels [rad/s] and their
+tread deflections [m] (the single track's transient slip), driven by the axles' drive and brake torques.
 """
 
 import math
@@ -46,13 +47,13 @@ import math
 import numpy as np
 from numba import njit
 
-from vdyn.models.single_track import JIT, wheel_force
+from vdyn.models.single_track import JIT, spin_rate, wheel_force
 from vdyn.models.two_track import STEERING_LAG, gravity
 from vdyn.units import G
 
 #: Entries of the parameter vector before the units and hitches.
-HOLD, SET_SPEED, GAIN, UNITS, DRAG, ROLL, BANK, COMPLIANT, PITCH = range(9)
-N_HEAD = 9
+HOLD, SET_SPEED, GAIN, UNITS, DRAG, ROLL, BANK, COMPLIANT, PITCH, SPIN = range(10)
+N_HEAD = 10
 #: Entries per unit: mass, yaw inertia, sprung mass, roll arm h', sprung roll inertia about its CG, roll
 #: stiffness, roll damping (sums over the unit's axles), external side force [N] and yaw moment [N m] on it.
 N_UNIT = 9
@@ -60,10 +61,11 @@ N_UNIT = 9
 #: height of the coupling point above the leading and above the trailing unit's roll axis, static vertical load.
 N_HITCH = 7
 #: Columns of the axle table (``COMPLIANCE``: the steering system's compliance [rad/(N m)], ``TRAIL`` the
-#: mechanical trail [m]).
+#: mechanical trail [m]; with wheel spin the wheel radius [m], the axle's spin inertia [kg m^2], longitudinal
+#: relaxation length [m], tread damping [N s/m] and brake smoothing speed [rad/s]).
 (UNIT, X, STEER, TIRES, LOAD, KIND, STIFFNESS, TRACK, GEOMETRIC, ROLL_STIFFNESS, ROLL_DAMPING, ROLL_STEER, TRAIL,
- COMPLIANCE) = range(14)  # fmt: skip
-N_AXLE_COLUMNS = 14
+ COMPLIANCE, RADIUS, SPIN_INERTIA, SIGMA_X, DAMPING, BRAKE_SMOOTHING) = range(19)  # fmt: skip
+N_AXLE_COLUMNS = 19
 #: Time constant of the lateral acceleration in the load transfer [s].
 LOAD_TRANSFER_LAG = 0.01
 #: Sliding speed below which a locked wheel's friction fades (regularisation at standstill) [m/s].
@@ -170,20 +172,23 @@ def _add_body(matrix, rhs, mass, jx, jy, jz, force_x, force_y, force_z, cx, cy, 
 @njit(**JIT)
 def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
     """Time derivative of the state into ``dstate``; per axle load, lateral force, aligning moment, slip angle,
-    left and right wheel loads into ``out`` (rows 0-5 of 7 x axles); returns ``(a_x, a_y)`` [m/s^2] of the lead
-    unit in its axes. ``brake`` holds each axle's locked-wheel friction coefficient [-]: above 0 its wheels
-    slide with ``mu F_z`` against their contact velocity (braking to lock), at 0 they roll on their tires.
-    ``p``: (hold flag, set speed [m/s], speed gain [1/s], units, drag factor of the lead unit [kg/m], roll
-    flag), then :data:`N_UNIT` entries per unit and :data:`N_HITCH` per hitch; ``axles`` rows follow the
-    columns above (geometric transfer ``G`` [kg m], roll stiffness [N m/rad] and damping [N m s/rad] of each
-    axle, divided by the track in the model)."""
+    left and right wheel loads into ``out`` (rows 0-5), with wheel spin its longitudinal force, slip and wheel
+    speed (rows 6-8); returns ``(a_x, a_y)`` [m/s^2] of the lead unit in its axes. Without wheel spin ``brake``
+    holds each axle's locked-wheel friction coefficient [-]: above 0 its wheels slide with ``mu F_z`` against
+    their contact velocity (braking to lock), at 0 they roll on their tires; with wheel spin ``drive`` and
+    ``brake`` are the axles' torques [N m]. ``p``: the :data:`N_HEAD` flags and settings, then :data:`N_UNIT`
+    entries per unit, :data:`N_HITCH` per hitch and the longitudinal transfer's coefficients; ``axles`` rows
+    follow the columns above (geometric transfer ``G`` [kg m], roll stiffness [N m/rad] and damping [N m s/rad]
+    of each axle, divided by the track in the model)."""
     n = int(p[UNITS])
-    rolling, compliant, pitching = p[ROLL] > 0.0, p[COMPLIANT] > 0.0, p[PITCH] > 0.0
+    rolling, compliant, pitching, spinning = p[ROLL] > 0.0, p[COMPLIANT] > 0.0, p[PITCH] > 0.0, p[SPIN] > 0.0
     size = 2 + n + (n if rolling else 0)
     compliance_at = 4 + 2 * n + (3 * n if rolling else 0)
     pitch_at = compliance_at + (axles.shape[0] if compliant else 0)
     inputs = 2 * n - 1  # the units' longitudinal specific forces and the hitches' longitudinal forces, lagged
     coefficients_at = N_HEAD + N_UNIT * n + N_HITCH * (n - 1)
+    count = axles.shape[0]
+    spin_at = pitch_at + (inputs if pitching else 0)  # wheel speeds, then tread deflections
     yaw, rates, roll, roll_rates = _coordinates(state, n, rolling)
     c1, s1 = math.cos(yaw[0]), math.sin(yaw[0])
     vx, vy = state[3], state[4]
@@ -217,8 +222,14 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
         if rolling:
             transfer = (axles[i, GEOMETRIC] * state[lag_at + k] + axles[i, ROLL_STIFFNESS] * roll[k]
                         + axles[i, ROLL_DAMPING] * roll_rates[k]) / axles[i, TRACK]  # fmt: skip
-        fx = fy = mz = 0.0
-        sliding = brake[i]  # friction coefficient of a locked axle, 0 while it rolls
+        kappa = omega = slip_speed = 0.0
+        if spinning:  # the axle's spin and the transient longitudinal slip of its tread (as the single track)
+            omega, deflection = state[spin_at + i], state[spin_at + count + i]
+            kappa = deflection / axles[i, SIGMA_X]
+            slip_speed = omega * axles[i, RADIUS] - v_long
+            dstate[spin_at + count + i] = slip_speed - abs(v_long) * deflection / axles[i, SIGMA_X]
+        fx = fy = mz = my = 0.0
+        sliding = 0.0 if spinning else brake[i]  # friction coefficient of a locked axle, 0 while it rolls
         speed = math.sqrt(v_long * v_long + v_lat * v_lat + LOCK_SPEED * LOCK_SPEED)
         for side in range(2):  # left (0) and right (1), each with its own load
             load = 0.5 * axles[i, LOAD] * normal / G + (transfer if side == 1 else -transfer)
@@ -230,9 +241,15 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
                 fx, fy = fx - sliding * load * v_long / speed, fy - sliding * load * v_lat / speed
             else:
                 a = wheel_force(int(axles[i, KIND]), 0.5 * axles[i, STIFFNESS], 0.5 * axles[i, TIRES],
-                                tires[2 * i + side], load, 0.0, alpha, 0.0, v_long)  # fmt: skip
-                fx, fy, mz = fx + a[0], fy + a[1], mz + a[2]
+                                tires[2 * i + side], load, kappa, alpha, 0.0, v_long)  # fmt: skip
+                fx, fy, mz, my = fx + a[0], fy + a[1], mz + a[2], my + a[3]
             out[4 + side, i] = load
+        if spinning:  # drive and brake torques [N m] turn the axle's wheels
+            fx, dstate[spin_at + i] = spin_rate(
+                axles[i, RADIUS], axles[i, SPIN_INERTIA], axles[i, DAMPING], axles[i, BRAKE_SMOOTHING], drive[i],
+                brake[i], omega, slip_speed, v_long, fx, my,
+            )  # fmt: skip
+            out[6, i], out[7, i], out[8, i] = fx, kappa, omega
         unit_x, unit_y = fx * c - fy * s, fx * s + fy * c  # in the unit's axes
         forces[k, 0] += unit_x * ck - unit_y * sk
         forces[k, 1] += unit_x * sk + unit_y * ck

@@ -34,9 +34,18 @@ def transfer_coefficients(unit: Unit):
     return coefficients, True
 
 
-def _spin_columns(axle, index, tire, load):
+def spin_entries(axle, where, load):
+    """Wheel radius [m], axle spin inertia [kg m^2], longitudinal relaxation length [m] and the tread damping
+    [N s/m] (half-critical damping of the tread spring ``slip_stiffness / sigma`` on the spin inertia) of an
+    axle with wheel spin at its static ``load`` [N]; ``where`` names it in errors."""
+    tire = build_tire(axle.tire) if axle.tire is not None else None
+    radius, inertia, sigma, slip_stiffness = _spin_columns(axle, where, tire, load)
+    damping = TREAD_DAMPING_RATIO * 2.0 * math.sqrt(slip_stiffness / sigma * inertia / radius**2)
+    return radius, inertia, sigma, damping
+
+
+def _spin_columns(axle, where, tire, load):
     """Wheel radius [m], axle spin inertia [kg m^2], relaxation length [m] and slip stiffness [N] of the axle."""
-    where = f"units[0].axles[{index}]"
     if tire is None:
         raise ModelError(f"{where}: wheel spin needs a tire (not only a cornering_stiffness)")
     per_tire = load / axle.tire_count
@@ -113,9 +122,7 @@ def _axle_rows(vehicle: Vehicle, wheel_spin, relaxation, road_friction):
         if relaxation:
             sigma_y = _lateral_relaxation(axle, i, tire, load)
         if wheel_spin:
-            radius, spin_inertia, sigma, slip_stiffness = _spin_columns(axle, i, tire, load)
-            # half-critical damping of the tread spring (slip_stiffness / sigma) on the wheel's spin inertia
-            damping = TREAD_DAMPING_RATIO * 2.0 * math.sqrt(slip_stiffness / sigma * spin_inertia / radius**2)
+            radius, spin_inertia, sigma, damping = spin_entries(axle, f"units[0].axles[{i}]", load)
         rows.append(
             {
                 "x": axle.x,
@@ -264,12 +271,12 @@ def _roll_entries(unit, loads, where):
     return axles, body, roll_axis
 
 
-def articulated_arrays(vehicle: Vehicle, roll=False):
+def articulated_arrays(vehicle: Vehicle, roll=False, wheel_spin=False):
     """Axle table (all units' axles, :data:`vdyn.models.articulated.N_AXLE_COLUMNS` columns), packed tires (2 per
     axle), and the units' and hitches' entries of the parameter vector (``N_UNIT`` per unit, ``N_HITCH`` per
     hitch), then the longitudinal load transfer's coefficients where the CG and hitch heights are given
     (:func:`vdyn.params.static.pitch_coefficients`). With ``roll`` the vehicle needs the roll keys
-    (:func:`has_roll_data`)."""
+    (:func:`has_roll_data`), with ``wheel_spin`` a tire on every axle."""
     static = static_loads(vehicle)
     rows, tires, bodies, roll_axes = [], [], [], []
     for k, unit in enumerate(vehicle.units):
@@ -291,8 +298,9 @@ def articulated_arrays(vehicle: Vehicle, roll=False):
                 kind, stiffness = single_track.AXLE_STIFFNESS, axle.cornering_stiffness
                 left = right = np.zeros(VECTOR_LENGTH)
             compliance = 1.0 / axle.steering_stiffness if axle.steering_stiffness and axle.steer else 0.0
+            spin = spin_entries(axle, f"units[{k}].axles[{i}]", unit_loads[i]) if wheel_spin else (1.0, 1.0, 1.0, 0.0)
             rows.append([k, axle.x, axle.steer, axle.tire_count, unit_loads[i], kind, stiffness, axle.track or 1.0,
-                         *entries[i], axle.roll_steer, axle.mechanical_trail, compliance])  # fmt: skip
+                         *entries[i], axle.roll_steer, axle.mechanical_trail, compliance, *spin, 1.0])  # fmt: skip
             tires += [left, right]
         bodies += [unit.mass, unit.yaw_inertia, *body_entries, 0.0, 0.0]  # no external loads until commanded
     joints = []
@@ -316,7 +324,10 @@ def initial_state(model, p, table, speed):
         compliance_states = table.shape[0] if p[articulated.COMPLIANT] > 0 else 0
         pitch_states = 2 * units - 1 if p[articulated.PITCH] > 0 else 0
         extra = roll_states + compliance_states + pitch_states
-        return np.array([0.0, 0.0, 0.0, speed, 0.0, 0.0] + [0.0] * (2 * (units - 1) + extra))
+        state = [0.0, 0.0, 0.0, speed, 0.0, 0.0] + [0.0] * (2 * (units - 1) + extra)
+        if p[articulated.SPIN] > 0:
+            state += list(speed / table[:, articulated.RADIUS]) + [0.0] * table.shape[0]
+        return np.array(state)
     state = [0.0, 0.0, 0.0, speed, 0.0, 0.0] + [0.0] * (4 if model == TWO_TRACK else 1)
     rows = table.shape[0]
     radius = table[:, two_track.RADIUS if model == TWO_TRACK else 7]

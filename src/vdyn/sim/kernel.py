@@ -18,7 +18,7 @@ from vdyn.models.single_track import JIT
 
 SINGLE_TRACK, TWO_TRACK, ARTICULATED = 0, 1, 2
 #: Rows of per-axle (single track) or per-wheel (two-track) channels: Fz, Fy, Mz, alpha, Fx, kappa, omega.
-N_CHANNELS = 7
+N_CHANNELS = 9
 #: The compiled right-hand side of each model code.
 MODEL_DERIVATIVES = {SINGLE_TRACK: single_track.derivatives, TWO_TRACK: two_track.derivatives,
                      ARTICULATED: articulated.derivatives}  # fmt: skip

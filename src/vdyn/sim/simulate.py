@@ -221,7 +221,8 @@ def simulate(
         With ``wheel_spin``, one input per axle [N m, whole axle]: None, a number, a callable of time or a
         ``(times, values)`` pair. In the two-track model the drive torque of an axle is split by an open
         differential (half to each wheel), and brake torques may also be given per wheel (left and right of each
-        axle in turn). Brake torques are magnitudes opposing the wheel's spin.
+        axle in turn); a combination takes one per axle of all its units in file order (both wheels of an axle
+        spin together). Brake torques are magnitudes opposing the wheel's spin.
     tire_relaxation : bool
         Lag the slip angles with each tire's lateral relaxation length (transient lateral slip); every axle needs
         a tire (Magic Formula files carry the length; analytical tires give ``relaxation_length_y``).
@@ -254,8 +255,8 @@ def simulate(
     setup = _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel_spin, drive_torque,
                    brake_torque, tire_relaxation, roll, lateral_load_transfer, road_friction)  # fmt: skip
     if locked_friction is not None:
-        if setup.code != kernel.ARTICULATED:
-            raise SimulationError("locked_friction: for combinations (single units brake through wheel_spin)")
+        if setup.code != kernel.ARTICULATED or setup.wheel_spin:
+            raise SimulationError("locked_friction: for combinations without wheel_spin (with it, brake_torque)")
         setup.brake[:] = _torque_samples(locked_friction, {len(setup.table): "axle"}, dt, setup.steps,
                                          "locked_friction")  # fmt: skip
         if np.any(setup.brake < 0):
@@ -468,7 +469,7 @@ def _setup(vehicle, model, speed, steer, duration, dt, hold_speed, method, wheel
     steps = int(round(duration / dt))
     if vehicle.is_combination:
         return _articulated_setup(vehicle, speed, steer, duration, dt, hold_speed, method, steps, wheel_spin,
-                                  tire_relaxation, road_friction, roll)  # fmt: skip
+                                  tire_relaxation, road_friction, roll, drive_torque, brake_torque)  # fmt: skip
     code = MODEL_CODES[model]
     unit = vehicle.units[0]
     n = len(unit.axles)
@@ -562,14 +563,20 @@ def _roll_frequency(entries, k, units):
 
 
 def _articulated_setup(vehicle, speed, steer, duration, dt, hold_speed, method, steps, wheel_spin, relaxation,
-                       road_friction, roll) -> _Setup:  # fmt: skip
+                       road_friction, roll, drive_torque, brake_torque) -> _Setup:  # fmt: skip
     """The setup of a combination on the articulated model: with roll when asked and the file has the roll data
-    (:func:`vdyn.sim.assembly.has_roll_data`), else the yaw-plane model; static loads, no wheel spin yet."""
-    if wheel_spin or relaxation or np.any(np.asarray(road_friction) != 1.0):
-        raise SimulationError(f"{vehicle.name}: the articulated model has no wheel spin, tire relaxation or road "
-                              "friction yet")  # fmt: skip
+    (:func:`vdyn.sim.assembly.has_roll_data`), else the yaw-plane model; with wheel spin the axles' drive and
+    brake torques."""
+    if relaxation or np.any(np.asarray(road_friction) != 1.0):
+        raise SimulationError(f"{vehicle.name}: the articulated model has no tire relaxation or road friction yet")
     rolling = bool(roll) and has_roll_data(vehicle)
-    table, tires, units = articulated_arrays(vehicle, rolling)
+    table, tires, units = articulated_arrays(vehicle, rolling, wheel_spin)
+    axles = len(table)
+    drive = _torque_samples(drive_torque, {axles: "axle"}, dt, steps, "drive_torque")
+    brake = _torque_samples(brake_torque, {axles: "axle"}, dt, steps, "brake_torque")
+    if wheel_spin:  # brake torque smoothed over |omega| < 2 T dt / I: a locked wheel stays stable at this step
+        inertia = table[:, articulated.SPIN_INERTIA]
+        table[:, articulated.BRAKE_SMOOTHING] = np.maximum(2.0 * brake.max(axis=0, initial=0.0) * dt / inertia, 1e-3)
     if rolling and method == "rk4":
         _check_roll_step(
             vehicle, dt, [_roll_frequency(units, k, len(vehicle.units)) for k in range(len(vehicle.units))]
@@ -580,18 +587,18 @@ def _articulated_setup(vehicle, speed, steer, duration, dt, hold_speed, method, 
     n = len(vehicle.units)
     pitch = float(len(units) > articulated.N_UNIT * n + articulated.N_HITCH * (n - 1))  # coefficients appended
     params = np.array([float(hold_speed), speed, SPEED_GAIN, float(n), drag, float(rolling), 0.0, compliant, pitch,
-                       *units])  # fmt: skip
+                       float(wheel_spin), *units])  # fmt: skip
     code = kernel.ARTICULATED
-    zeros = np.zeros((2 * steps + 1, len(table)))
     labels = [f"{int(k) + 1}_{i + 1}" for k, i in _axle_numbers(table)]
     metadata = {"vehicle": vehicle.name, "model": "articulated", "roll": rolling, "speed": speed, "duration": duration,
                 "dt": dt,
                 "method": method, "hold_speed": hold_speed, "load_transfer": bool(pitch), "vdyn_version": __version__,
                 "tires": [axle.tire.model if axle.tire else "axle cornering stiffness"
                           for unit in vehicle.units for axle in unit.axles]}  # fmt: skip
-    return _Setup(vehicle=vehicle, code=code, steps=steps, dt=dt, steer=_input_samples(steer, dt, steps), drive=zeros,
-                  brake=zeros.copy(), state0=initial_state(code, params, table, speed), params=params, table=table,
-                  tires=tires, labels=labels, wheel_spin=False, metadata=metadata)  # fmt: skip
+    metadata["wheel_spin"] = bool(wheel_spin)
+    return _Setup(vehicle=vehicle, code=code, steps=steps, dt=dt, steer=_input_samples(steer, dt, steps), drive=drive,
+                  brake=brake, state0=initial_state(code, params, table, speed), params=params, table=table,
+                  tires=tires, labels=labels, wheel_spin=bool(wheel_spin), metadata=metadata)  # fmt: skip
 
 
 def _axle_numbers(table):
@@ -681,9 +688,11 @@ def _result(setup: _Setup, report, states, accelerations, channels_by_row) -> Re
                     channels_by_row[:done, 5][:, mine], channels_by_row[:done, 4][:, mine]
                 )
                 units[f"load_transfer_ratio{suffix}"] = "-"
-    outputs = AXLE_OUTPUTS + (SPIN_OUTPUTS if setup.wheel_spin else ())
+    spin_rows = (6, 7, 8) if setup.code == kernel.ARTICULATED else (4, 5, 6)  # after the wheel loads
+    outputs = list(zip((0, 1, 2, 3), AXLE_OUTPUTS, strict=True))
+    outputs += list(zip(spin_rows, SPIN_OUTPUTS, strict=True)) if setup.wheel_spin else []
     for i, label in enumerate(setup.labels):
-        for row, (name, unit_name) in enumerate(outputs):
+        for row, (name, unit_name) in outputs:
             channels[f"{name}_{label}"] = channels_by_row[:done, row, i]
             units[f"{name}_{label}"] = unit_name
     events = []
@@ -710,7 +719,8 @@ def _result(setup: _Setup, report, states, accelerations, channels_by_row) -> Re
 _NULL_ROWS = {
     kernel.SINGLE_TRACK: {2: 2.0, 3: 1.0, 5: single_track.AXLE_STIFFNESS, 7: 1.0, 8: 1.0, 9: 1.0, 11: 1.0, 12: 1.0},
     kernel.ARTICULATED: {articulated.TIRES: 2.0, articulated.LOAD: 1.0, articulated.KIND: single_track.AXLE_STIFFNESS,
-                         articulated.TRACK: 1.0},
+                         articulated.TRACK: 1.0, articulated.RADIUS: 1.0, articulated.SPIN_INERTIA: 1.0,
+                         articulated.SIGMA_X: 1.0, articulated.BRAKE_SMOOTHING: 1.0},
     kernel.TWO_TRACK: {two_track.TIRES: 1.0, two_track.LOAD: 1.0, two_track.KIND: single_track.AXLE_STIFFNESS,
                        two_track.RADIUS: 1.0, two_track.INERTIA: 1.0, two_track.SIGMA_X: 1.0,
                        two_track.BRAKE_SMOOTHING: 1.0, two_track.SIGMA_Y: 1.0, two_track.ACKERMANN_BASE: 1.0},
