@@ -3,8 +3,14 @@
 import copy
 
 import pytest
+from hypothesis import settings
 
 from vdyn.params import vehicle_from_dict
+
+# The same examples on every run (seeded from each test), so that a green suite stays green on CI; run with
+# --hypothesis-profile=default to explore new examples.
+settings.register_profile("repeatable", derandomize=True)
+settings.load_profile("repeatable")
 
 #: Per-speed keys of the ``analyze`` JSON contract for a single unit.
 SINGLE_UNIT_SPEED_KEYS = (

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 import vdyn
 from vdyn.errors import ParameterError
 from vdyn.params import bundled_vehicles, load_vehicle, vehicle_from_dict
+from vdyn.params.schema import Unit
 
 from ..conftest import SEDAN, car_trailer
 
@@ -224,15 +225,7 @@ def test_non_positive_mass_or_inertia_is_always_rejected(data, key, value):
 @given(st.text(alphabet="abcdefghijklmnopqrstuvwxyz_", min_size=1, max_size=12))
 def test_any_unknown_unit_key_is_rejected(key):
     data = copy.deepcopy(SEDAN)
-    if key in data["units"][0] or key in (
-        "kind",
-        "cg_height",
-        "notes",
-        "axles",
-        "name",
-        "mass",
-        "yaw_inertia",
-    ):
+    if key in Unit.model_fields:  # a key the schema knows
         return
     data["units"][0][key] = 1.0
     assert f"units[0].{key}: unknown key" in _error(data)
