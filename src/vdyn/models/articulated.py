@@ -231,12 +231,12 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
         fx = fy = mz = my = 0.0
         sliding = 0.0 if spinning else brake[i]  # friction coefficient of a locked axle, 0 while it rolls
         speed = math.sqrt(v_long * v_long + v_lat * v_lat + LOCK_SPEED * LOCK_SPEED)
+        share = 0.5 * axles[i, LOAD] * normal / G  # each wheel's share of the axle load [N]
+        if pitching:  # longitudinal transfer: the lever rule of the lagged inertia and hitch forces
+            for q in range(inputs):
+                share += 0.5 * p[coefficients_at + inputs * i + q] * state[pitch_at + q]
         for side in range(2):  # left (0) and right (1), each with its own load
-            load = 0.5 * axles[i, LOAD] * normal / G + (transfer if side == 1 else -transfer)
-            if pitching:  # longitudinal transfer: the lever rule of the lagged inertia and hitch forces
-                for q in range(inputs):
-                    load += 0.5 * p[coefficients_at + inputs * i + q] * state[pitch_at + q]
-            load = max(load, 0.0)
+            load = max(share + (transfer if side == 1 else -transfer), 0.0)
             if sliding > 0.0:  # locked wheels slide: friction opposing the contact point's velocity
                 fx, fy = fx - sliding * load * v_long / speed, fy - sliding * load * v_lat / speed
             else:
@@ -324,34 +324,28 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
     for k in range(1, n):
         dstate[5 + k] = rates[k]
         dstate[5 + n - 1 + k] = rhs[2 + k]
-    if pitching:  # each unit's longitudinal specific force; the hitch forces from the units behind them
-        pull_x = pull_y = 0.0
+    if pitching or rolling:  # the lag targets from each unit's acceleration J_k du/dt + dJ_k/dt u
+        pull_x = pull_y = 0.0  # the force on unit k from unit k-1 carries unit k and those behind it
         for k in range(n - 1, -1, -1):
             ax_k, ay_k = centripetal[k, 0], centripetal[k, 1]
             for col in range(size):
                 ax_k += jac[k, 0, col] * rhs[col]
                 ay_k += jac[k, 1, col] * rhs[col]
             ck, sk = math.cos(yaw[k]), math.sin(yaw[k])
-            mass = _unit(p, k, 0)
-            specific = ax_k * ck + (ay_k - slope) * sk
-            dstate[pitch_at + k] = (specific - state[pitch_at + k]) / LOAD_TRANSFER_LAG
-            if k > 0:  # the force on unit k from unit k-1 carries unit k and those behind it
-                pull_x += mass * ax_k - forces[k, 0]
-                pull_y += mass * (ay_k - slope) - forces[k, 1]
-                hitch = pull_x * ck + pull_y * sk
-                dstate[pitch_at + n + k - 1] = (hitch - state[pitch_at + n + k - 1]) / LOAD_TRANSFER_LAG
+            if rolling:  # the lateral specific force in the unit's axes, for the lateral transfer
+                dstate[lag_at + k] = (-ax_k * sk + (ay_k - slope) * ck - state[lag_at + k]) / LOAD_TRANSFER_LAG
+            if pitching:  # the longitudinal specific force and the hitch force, for the longitudinal transfer
+                dstate[pitch_at + k] = (ax_k * ck + (ay_k - slope) * sk - state[pitch_at + k]) / LOAD_TRANSFER_LAG
+                if k > 0:
+                    pull_x += _unit(p, k, 0) * ax_k - forces[k, 0]
+                    pull_y += _unit(p, k, 0) * (ay_k - slope) - forces[k, 1]
+                    hitch = pull_x * ck + pull_y * sk
+                    dstate[pitch_at + n + k - 1] = (hitch - state[pitch_at + n + k - 1]) / LOAD_TRANSFER_LAG
     if rolling:
         base = 4 + 2 * n
         for k in range(n):
             dstate[base + k] = roll_rates[k]
             dstate[base + n + k] = rhs[2 + n + k]
-            # the unit's lateral acceleration in its axes: n . (J_k du/dt + dJ_k/dt u)
-            ax_k, ay_k = centripetal[k, 0], centripetal[k, 1]
-            for col in range(size):
-                ax_k += jac[k, 0, col] * rhs[col]
-                ay_k += jac[k, 1, col] * rhs[col]
-            lateral = -ax_k * math.sin(yaw[k]) + (ay_k - slope) * math.cos(yaw[k])  # the specific force
-            dstate[lag_at + k] = (lateral - state[lag_at + k]) / LOAD_TRANSFER_LAG
     return ax, ay
 
 
