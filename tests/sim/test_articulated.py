@@ -11,7 +11,7 @@ from vdyn.errors import SimulationError
 from vdyn.linear import critical_speed, steady_state_handling
 from vdyn.params import load_vehicle, vehicle_from_dict
 from vdyn.params.static import static_loads
-from vdyn.sim import simulate_batch
+from vdyn.sim import channels, simulate_batch
 from vdyn.units import G
 
 from ..conftest import SEDAN, car_trailer
@@ -89,7 +89,7 @@ def test_runaway_sway_ends_in_a_jackknife_event_and_keeps_the_data(monkeypatch):
     simulation = importlib.import_module("vdyn.sim.simulate")  # the module (vdyn.sim.simulate is also a function)
 
     # with linear tires this sway settles into a limit cycle of about 0.73 rad: a 0.5 rad jackknife limit ends it
-    monkeypatch.setattr(simulation, "LIMITS", np.array([simulation.SPIN_OUT_SIDESLIP, 1.0, 0.5]))
+    monkeypatch.setattr(simulation, "LIMITS", np.array([channels.SPIN_OUT_SIDESLIP, 1.0, 0.5]))
     vehicle = vehicle_from_dict(car_trailer(axle_x=0.3))
     speed = 1.3 * critical_speed(vehicle).speed
     result = vdyn.simulate(vehicle, speed=speed, duration=30.0, dt=5e-3, initial={"yaw_rate": 0.01})

@@ -16,7 +16,7 @@ from vdyn.metrics.offtracking import kinematic_poses
 from vdyn.params.static import body, unit_extent
 from vdyn.sim import simulate
 from vdyn.sim.assembly import has_roll_data
-from vdyn.sim.simulate import MAX_BANK
+from vdyn.sim.setup import MAX_BANK
 from vdyn.units import DEG, KPH, G
 
 

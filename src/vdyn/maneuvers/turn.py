@@ -11,7 +11,7 @@ from vdyn.maneuvers.base import Maneuver, Option
 from vdyn.maneuvers.steady import circle_driver
 from vdyn.params.static import static_loads
 from vdyn.sim import simulate
-from vdyn.sim.simulate import SPEED_GAIN
+from vdyn.sim.setup import SPEED_GAIN
 from vdyn.units import DEG, G
 
 CIRCLE_OPTIONS = (

@@ -1,0 +1,135 @@
+"""A run's channels and events: the kernel's states and per-axle rows turned into a :class:`Result` with units."""
+
+import math
+
+import numpy as np
+
+from vdyn.models import articulated
+from vdyn.sim import kernel
+from vdyn.sim.result import Event, Result
+from vdyn.sim.setup import Setup
+
+#: Units of the body channels.
+CHANNEL_UNITS = {"x": "m", "y": "m", "yaw": "rad", "vx": "m/s", "vy": "m/s", "yaw_rate": "rad/s",
+                 "lateral_acceleration": "m/s^2", "longitudinal_acceleration": "m/s^2", "sideslip": "rad",
+                 "steer": "rad", "steering_wheel_angle": "rad", "roll": "rad", "roll_rate": "rad/s"}  # fmt: skip
+#: Side slip beyond which a run stops with a spin-out event [rad].
+SPIN_OUT_SIDESLIP = math.radians(45.0)
+
+
+#: Body roll beyond which a two-track run stops with a rollover event [rad] (also: one side's wheels all lifted).
+ROLLOVER_ROLL = math.radians(30.0)
+
+
+#: Articulation angle beyond which a combination's run stops with a jackknife event [rad].
+JACKKNIFE_ANGLE = math.radians(90.0)
+
+
+LIMITS = np.array([SPIN_OUT_SIDESLIP, ROLLOVER_ROLL, JACKKNIFE_ANGLE])
+
+
+def _load_transfer_ratio(right, left):
+    """``sum(F_z,right - F_z,left) / sum(F_z)`` over the given wheels (columns) [-]: 1 when the left side has
+    lifted, -1 the right."""
+    total = right.sum(axis=1) + left.sum(axis=1)
+    return np.divide(right.sum(axis=1) - left.sum(axis=1), total, out=np.zeros_like(total), where=total > 0)
+
+
+def _unit_channels(setup, states):
+    """Position, yaw, yaw rate and lateral acceleration of every trailing unit, and the articulation angles."""
+    units = len(setup.vehicle.units)
+    channels, units_of = {}, {}
+    yaw_lead = states[:, 2]
+    previous = yaw_lead
+    for k in range(1, units):
+        motion = np.array([articulated.unit_motion(state, setup.params, k) for state in states])
+        x, y, vx, vy, yaw, rate = motion.T
+        c, s = np.cos(yaw), np.sin(yaw)
+        ax_ground, ay_ground = (np.gradient(v, setup.dt) if len(v) > 1 else np.zeros_like(v) for v in (vx, vy))
+        channels |= {f"x_{k + 1}": x, f"y_{k + 1}": y, f"yaw_{k + 1}": yaw, f"yaw_rate_{k + 1}": rate,
+                     f"lateral_acceleration_{k + 1}": -ax_ground * s + ay_ground * c,
+                     f"articulation_{k}": np.arctan2(np.sin(previous - yaw), np.cos(previous - yaw))}  # fmt: skip
+        units_of |= {f"x_{k + 1}": "m", f"y_{k + 1}": "m", f"yaw_{k + 1}": "rad", f"yaw_rate_{k + 1}": "rad/s",
+                     f"lateral_acceleration_{k + 1}": "m/s^2", f"articulation_{k}": "rad"}  # fmt: skip
+        previous = yaw
+    return channels, units_of
+
+
+AXLE_OUTPUTS = (("fz", "N"), ("fy", "N"), ("mz", "N m"), ("slip_angle", "rad"))
+
+
+SPIN_OUTPUTS = (("fx", "N"), ("slip_ratio", "-"), ("wheel_speed", "rad/s"))
+
+
+def build_result(setup: Setup, report, states, accelerations, channels_by_row) -> Result:
+    done, code, event_step, lift_off = (int(value) for value in report)
+    dt = setup.dt
+    time = np.arange(done) * dt
+    states, accelerations = states[:done], accelerations[:done]
+    channels = {
+        "x": states[:, 0],
+        "y": states[:, 1],
+        "yaw": states[:, 2],
+        "vx": states[:, 3],
+        "vy": states[:, 4],
+        "yaw_rate": states[:, 5],
+        "lateral_acceleration": accelerations[:, 1],
+        "longitudinal_acceleration": accelerations[:, 0],
+        "sideslip": np.arctan2(states[:, 4], np.abs(states[:, 3])),
+        "steer": setup.steer[: 2 * done : 2],
+    }
+    ratio = setup.vehicle.units[0].steering_ratio
+    if ratio:
+        channels["steering_wheel_angle"] = ratio * channels["steer"]
+    if setup.code == kernel.TWO_TRACK:
+        channels |= {"roll": states[:, 6], "roll_rate": states[:, 7]}
+        loads = channels_by_row[:done, 0]  # wheels: left on even, right on odd rows
+        channels["load_transfer_ratio"] = _load_transfer_ratio(loads[:, 1::2], loads[:, 0::2])
+    units = {name: CHANNEL_UNITS.get(name, "-") for name in channels}
+    if setup.code == kernel.ARTICULATED:
+        extra, extra_units = _unit_channels(setup, states)
+        channels |= extra
+        units |= extra_units
+        if setup.params[articulated.ROLL] > 0:
+            n = len(setup.vehicle.units)
+            base = 4 + 2 * n
+            for k in range(n):
+                suffix = "" if k == 0 else f"_{k + 1}"
+                channels |= {f"roll{suffix}": states[:, base + k], f"roll_rate{suffix}": states[:, base + n + k]}
+                units |= {f"roll{suffix}": "rad", f"roll_rate{suffix}": "rad/s"}
+            for i, label in enumerate(setup.labels):
+                for row, side in ((4, "l"), (5, "r")):
+                    channels[f"fz_{label}{side}"] = channels_by_row[:done, row, i]
+                    units[f"fz_{label}{side}"] = "N"
+            unit_of = setup.table[:, articulated.UNIT].astype(int)
+            for k in range(n):
+                mine = unit_of == k
+                suffix = "" if k == 0 else f"_{k + 1}"
+                channels[f"load_transfer_ratio{suffix}"] = _load_transfer_ratio(
+                    channels_by_row[:done, 5][:, mine], channels_by_row[:done, 4][:, mine]
+                )
+                units[f"load_transfer_ratio{suffix}"] = "-"
+    spin_rows = (6, 7, 8) if setup.code == kernel.ARTICULATED else (4, 5, 6)  # after the wheel loads
+    outputs = list(zip((0, 1, 2, 3), AXLE_OUTPUTS, strict=True))
+    outputs += list(zip(spin_rows, SPIN_OUTPUTS, strict=True)) if setup.wheel_spin else []
+    for i, label in enumerate(setup.labels):
+        for row, (name, unit_name) in outputs:
+            channels[f"{name}_{label}"] = channels_by_row[:done, row, i]
+            units[f"{name}_{label}"] = unit_name
+    events = []
+    if lift_off >= 0:
+        where = "a wheel" if setup.code == kernel.TWO_TRACK else "an axle"
+        events.append(Event("wheel_lift_off", lift_off * dt, False, f"the load of {where} reached zero"))
+    if code == kernel.DIVERGENCE:
+        events.append(Event("divergence", event_step * dt, True, "non-finite state; the run stopped"))
+    elif code == kernel.SPIN_OUT:
+        events.append(
+            Event("spin_out", event_step * dt, True, f"side slip beyond {math.degrees(SPIN_OUT_SIDESLIP):.0f} deg")
+        )
+    elif code == kernel.JACKKNIFE:
+        detail = f"an articulation angle beyond {math.degrees(JACKKNIFE_ANGLE):.0f} deg"
+        events.append(Event("jackknife", event_step * dt, True, detail))
+    elif code == kernel.ROLLOVER:
+        detail = f"all wheels of one side lifted or roll beyond {math.degrees(ROLLOVER_ROLL):.0f} deg"
+        events.append(Event("rollover", event_step * dt, True, detail))
+    return Result(time, channels, units, dict(setup.metadata), events)
