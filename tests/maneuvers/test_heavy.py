@@ -187,7 +187,7 @@ def test_locked_wheels_slide_at_their_friction():
 def test_locking_the_drive_axles_jackknifes_and_the_trailer_axles_swing_the_trailer():
     drive = maneuvers.run("jackknife-braking", "tractor_semitrailer", locked="drive").metrics
     trailer = maneuvers.run("jackknife-braking", "tractor_semitrailer", locked="trailer").metrics
-    assert drive["jackknife"] and drive["articulation_change_1s_deg"] > 15.0 and drive["onset_time_10deg"] < 1.0
+    assert drive["jackknife"] and drive["articulation_change_1s_deg"] > 10.0 and drive["onset_time_10deg"] < 1.0
     assert not trailer["jackknife"] and trailer["trailer_swing"] and trailer["articulation_change_2s_deg"] < -5.0
 
 

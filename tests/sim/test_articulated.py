@@ -304,3 +304,41 @@ def test_locking_brakes_with_wheel_spin_decelerate_at_the_sliding_friction():
     assert np.mean(locked["longitudinal_acceleration"][at]) == pytest.approx(-0.7 * G, rel=0.01)
     with pytest.raises(SimulationError, match="locked_friction"):
         vdyn.simulate(vehicle, duration=0.1, wheel_spin=True, locked_friction=[0.7] * 6)
+
+
+def test_tire_relaxation_lags_a_combination_and_keeps_its_steady_state():
+    vehicle = _on_fiala_tires("tractor_semitrailer")
+    data = vehicle.model_dump(exclude_none=True)
+    for unit in data["units"]:
+        for axle in unit["axles"]:
+            axle["tire"]["relaxation_length_y"] = 0.6
+    vehicle = vehicle_from_dict(data)
+    runs = {lag: vdyn.simulate(vehicle, speed=20.0, steer=step, duration=12.0, dt=1e-3, tire_relaxation=lag)
+            for lag in (False, True)}  # fmt: skip
+    assert runs[True].metadata["tire_relaxation"] is True
+    assert runs[True]["yaw_rate"][-1] == pytest.approx(runs[False]["yaw_rate"][-1], rel=1e-4)
+    # the steer axle's slip: its tread deflection y integrated from the run's own motion,
+    # dy/dt = v_lat - |v_long| y / sigma, tan(alpha) = y / sigma (trapezoidal, 1 ms)
+    run, x = runs[True], vehicle.units[0].axles[0].x
+    delta = run["steer"]
+    lateral = run["vy"] + run["yaw_rate"] * x
+    v_lat = -run["vx"] * np.sin(delta) + lateral * np.cos(delta)
+    v_long = run["vx"] * np.cos(delta) + lateral * np.sin(delta)
+    y = np.zeros_like(v_lat)
+    for j in range(1, len(y)):
+        rate = (v_lat[j - 1] + v_lat[j] - abs(v_long[j - 1]) * y[j - 1] / 0.6) / 2
+        y[j] = (y[j - 1] + 1e-3 * rate) / (1 + 1e-3 * abs(v_long[j]) / 1.2)
+    early = (run.time >= 0.6) & (run.time <= 1.5)  # after the step's half-sample decays
+    np.testing.assert_allclose(run["slip_angle_1_1"][early], np.arctan(y / 0.6)[early], rtol=0.02, atol=1e-6)
+    at = int(np.argmax(run.time >= 0.52))  # 20 ms after the step: far behind the instant slip
+    assert abs(run["slip_angle_1_1"][at]) < 0.6 * abs(runs[False]["slip_angle_1_1"][at])
+
+
+def test_split_mu_pulls_a_braking_combination_towards_the_high_friction_side():
+    vehicle = _on_fiala_tires("tractor_semitrailer", mu=0.9)
+    result = vdyn.simulate(vehicle, speed=20.0, duration=1.5, dt=1e-3, hold_speed=False, wheel_spin=True,
+                           brake_torque=[30000.0] * 6, road_friction=(0.2, 1.0))  # low on the left  # fmt: skip
+    assert result.metadata["road_friction"] == [0.2, 1.0]
+    assert result["yaw_rate"][-1] < -0.01  # the right wheels brake harder: the tractor turns to the right
+    with pytest.raises(Exception, match="road friction other than 1 needs a tire"):
+        vdyn.simulate("tractor_semitrailer", road_friction=(0.2, 1.0), duration=0.1)

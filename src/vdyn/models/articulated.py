@@ -39,7 +39,8 @@ two-track model's first-order lag of ``(M_z - t_m F_y) / K_s``), then with longi
 lagged longitudinal specific force of every unit and longitudinal force of every hitch, whose load changes
 per axle (:func:`vdyn.params.static.pitch_coefficients`, the lever rule through the hitches) follow the
 parameter vector's hitch entries, then with wheel spin the spin of every axle's wheels [rad/s] and their
-tread deflections [m] (the single track's transient slip), driven by the axles' drive and brake torques.
+tread deflections [m] (the single track's transient slip), driven by the axles' drive and brake torques, then
+with tire relaxation every axle's lateral tread deflection [m].
 """
 
 import math
@@ -52,8 +53,8 @@ from vdyn.models.two_track import STEERING_LAG, gravity
 from vdyn.units import G
 
 #: Entries of the parameter vector before the units and hitches.
-HOLD, SET_SPEED, GAIN, UNITS, DRAG, ROLL, BANK, COMPLIANT, PITCH, SPIN = range(10)
-N_HEAD = 10
+HOLD, SET_SPEED, GAIN, UNITS, DRAG, ROLL, BANK, COMPLIANT, PITCH, SPIN, RELAX = range(11)
+N_HEAD = 11
 #: Entries per unit: mass, yaw inertia, sprung mass, roll arm h', sprung roll inertia about its CG, roll
 #: stiffness, roll damping (sums over the unit's axles), external side force [N] and yaw moment [N m] on it.
 N_UNIT = 9
@@ -62,10 +63,11 @@ N_UNIT = 9
 N_HITCH = 7
 #: Columns of the axle table (``COMPLIANCE``: the steering system's compliance [rad/(N m)], ``TRAIL`` the
 #: mechanical trail [m]; with wheel spin the wheel radius [m], the axle's spin inertia [kg m^2], longitudinal
-#: relaxation length [m], tread damping [N s/m] and brake smoothing speed [rad/s]).
+#: relaxation length [m], tread damping [N s/m] and brake smoothing speed [rad/s]; with tire relaxation the
+#: lateral relaxation length [m]).
 (UNIT, X, STEER, TIRES, LOAD, KIND, STIFFNESS, TRACK, GEOMETRIC, ROLL_STIFFNESS, ROLL_DAMPING, ROLL_STEER, TRAIL,
- COMPLIANCE, RADIUS, SPIN_INERTIA, SIGMA_X, DAMPING, BRAKE_SMOOTHING) = range(19)  # fmt: skip
-N_AXLE_COLUMNS = 19
+ COMPLIANCE, RADIUS, SPIN_INERTIA, SIGMA_X, DAMPING, BRAKE_SMOOTHING, SIGMA_Y) = range(20)  # fmt: skip
+N_AXLE_COLUMNS = 20
 #: Time constant of the lateral acceleration in the load transfer [s].
 LOAD_TRANSFER_LAG = 0.01
 #: Sliding speed below which a locked wheel's friction fades (regularisation at standstill) [m/s].
@@ -182,6 +184,7 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
     of each axle, divided by the track in the model)."""
     n = int(p[UNITS])
     rolling, compliant, pitching, spinning = p[ROLL] > 0.0, p[COMPLIANT] > 0.0, p[PITCH] > 0.0, p[SPIN] > 0.0
+    relaxing = p[RELAX] > 0.0
     size = 2 + n + (n if rolling else 0)
     compliance_at = 4 + 2 * n + (3 * n if rolling else 0)
     pitch_at = compliance_at + (axles.shape[0] if compliant else 0)
@@ -189,6 +192,7 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
     coefficients_at = N_HEAD + N_UNIT * n + N_HITCH * (n - 1)
     count = axles.shape[0]
     spin_at = pitch_at + (inputs if pitching else 0)  # wheel speeds, then tread deflections
+    relax_at = spin_at + (2 * count if spinning else 0)  # lateral tread deflections
     yaw, rates, roll, roll_rates = _coordinates(state, n, rolling)
     c1, s1 = math.cos(yaw[0]), math.sin(yaw[0])
     vx, vy = state[3], state[4]
@@ -217,7 +221,12 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
             delta_i += state[compliance_at + i]
         c, s = math.cos(delta_i), math.sin(delta_i)
         v_long, v_lat = body_x * c + body_y * s, -body_x * s + body_y * c
-        alpha = math.atan2(v_lat, abs(v_long))
+        if relaxing:  # the slip angle lags behind its relaxation length (as the two-track model's)
+            deflection_y = state[relax_at + i]
+            dstate[relax_at + i] = v_lat - abs(v_long) * deflection_y / axles[i, SIGMA_Y]
+            alpha = math.atan(deflection_y / axles[i, SIGMA_Y])
+        else:
+            alpha = math.atan2(v_lat, abs(v_long))
         transfer = 0.0  # to the right wheel [N]
         if rolling:
             transfer = (axles[i, GEOMETRIC] * state[lag_at + k] + axles[i, ROLL_STIFFNESS] * roll[k]
@@ -235,14 +244,17 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
         if pitching:  # longitudinal transfer: the lever rule of the lagged inertia and hitch forces
             for q in range(inputs):
                 share += 0.5 * p[coefficients_at + inputs * i + q] * state[pitch_at + q]
+        unequal = 0.0  # right less left wheel force along the unit's x axis: a yaw moment over the track
         for side in range(2):  # left (0) and right (1), each with its own load
             load = max(share + (transfer if side == 1 else -transfer), 0.0)
             if sliding > 0.0:  # locked wheels slide: friction opposing the contact point's velocity
-                fx, fy = fx - sliding * load * v_long / speed, fy - sliding * load * v_lat / speed
+                wheel_x, wheel_y = -sliding * load * v_long / speed, -sliding * load * v_lat / speed
             else:
                 a = wheel_force(int(axles[i, KIND]), 0.5 * axles[i, STIFFNESS], 0.5 * axles[i, TIRES],
                                 tires[2 * i + side], load, kappa, alpha, 0.0, v_long)  # fmt: skip
-                fx, fy, mz, my = fx + a[0], fy + a[1], mz + a[2], my + a[3]
+                wheel_x, wheel_y, mz, my = a[0], a[1], mz + a[2], my + a[3]
+            fx, fy = fx + wheel_x, fy + wheel_y
+            unequal += (1.0 if side == 1 else -1.0) * (wheel_x * c - wheel_y * s)
             out[4 + side, i] = load
         if spinning:  # drive and brake torques [N m] turn the axle's wheels
             fx, dstate[spin_at + i] = spin_rate(
@@ -253,7 +265,7 @@ def derivatives(state, delta, drive, brake, p, axles, tires, out, dstate):
         unit_x, unit_y = fx * c - fy * s, fx * s + fy * c  # in the unit's axes
         forces[k, 0] += unit_x * ck - unit_y * sk
         forces[k, 1] += unit_x * sk + unit_y * ck
-        moments[k] += axles[i, X] * unit_y + mz
+        moments[k] += axles[i, X] * unit_y + mz + 0.5 * axles[i, TRACK] * unequal
         if compliant:  # the steering yields to the kingpin moment of the aligning moment and the trail
             target = (mz - axles[i, TRAIL] * fy) * axles[i, COMPLIANCE]
             dstate[compliance_at + i] = (target - state[compliance_at + i]) / STEERING_LAG

@@ -68,9 +68,8 @@ def _spin_columns(axle, where, tire, load):
     return radius, inertia * axle.tire_count, sigma, stiffness * axle.tire_count
 
 
-def _lateral_relaxation(axle, index, tire, load):
-    """Lateral relaxation length [m] of an axle's tire at its static load."""
-    where = f"units[0].axles[{index}]"
+def _lateral_relaxation(axle, where, tire, load):
+    """Lateral relaxation length [m] of an axle's tire at its static load; ``where`` names the axle in errors."""
     if tire is None:
         raise ModelError(f"{where}: tire relaxation needs a tire (not only a cornering_stiffness)")
     if isinstance(tire, MagicFormulaTire):
@@ -120,7 +119,7 @@ def _axle_rows(vehicle: Vehicle, wheel_spin, relaxation, road_friction):
             left = right = np.zeros(VECTOR_LENGTH)
         radius, spin_inertia, sigma, damping, sigma_y = 1.0, 1.0, 1.0, 0.0, 1.0
         if relaxation:
-            sigma_y = _lateral_relaxation(axle, i, tire, load)
+            sigma_y = _lateral_relaxation(axle, f"units[0].axles[{i}]", tire, load)
         if wheel_spin:
             radius, spin_inertia, sigma, damping = spin_entries(axle, f"units[0].axles[{i}]", load)
         rows.append(
@@ -271,13 +270,15 @@ def _roll_entries(unit, loads, where):
     return axles, body, roll_axis
 
 
-def articulated_arrays(vehicle: Vehicle, roll=False, wheel_spin=False):
+def articulated_arrays(vehicle: Vehicle, roll=False, wheel_spin=False, relaxation=False, road_friction=1.0):
     """Axle table (all units' axles, :data:`vdyn.models.articulated.N_AXLE_COLUMNS` columns), packed tires (2 per
     axle), and the units' and hitches' entries of the parameter vector (``N_UNIT`` per unit, ``N_HITCH`` per
     hitch), then the longitudinal load transfer's coefficients where the CG and hitch heights are given
     (:func:`vdyn.params.static.pitch_coefficients`). With ``roll`` the vehicle needs the roll keys
-    (:func:`has_roll_data`), with ``wheel_spin`` a tire on every axle."""
+    (:func:`has_roll_data`), with ``wheel_spin`` or ``relaxation`` a tire on every axle; ``road_friction``
+    scales the tires' grip per wheel (left and right of every axle in turn, as the two-track model's)."""
     static = static_loads(vehicle)
+    friction = _friction(road_friction, 2 * sum(len(unit.axles) for unit in vehicle.units))
     rows, tires, bodies, roll_axes = [], [], [], []
     for k, unit in enumerate(vehicle.units):
         unit_loads = []
@@ -291,16 +292,24 @@ def articulated_arrays(vehicle: Vehicle, roll=False, wheel_spin=False):
             entries, body_entries, roll_axis = _roll_entries(unit, unit_loads, f"units[{k}]")
         roll_axes.append(roll_axis)
         for i, axle in enumerate(unit.axles):
+            where, wheel = f"units[{k}].axles[{i}]", 2 * len(rows)
+            grip = friction[wheel : wheel + 2]
             if axle.tire is not None:
                 kind, left = compiled_tire(axle.tire, "LEFT")
                 right, stiffness = compiled_tire(axle.tire, "RIGHT")[1], 0.0
+                left, right = with_friction(kind, left, grip[0]), with_friction(kind, right, grip[1])
             else:
+                if np.any(grip != 1.0):
+                    raise ModelError(f"{where}: road friction other than 1 needs a tire on the axle")
                 kind, stiffness = single_track.AXLE_STIFFNESS, axle.cornering_stiffness
                 left = right = np.zeros(VECTOR_LENGTH)
             compliance = 1.0 / axle.steering_stiffness if axle.steering_stiffness and axle.steer else 0.0
-            spin = spin_entries(axle, f"units[{k}].axles[{i}]", unit_loads[i]) if wheel_spin else (1.0, 1.0, 1.0, 0.0)
+            spin = spin_entries(axle, where, unit_loads[i]) if wheel_spin else (1.0, 1.0, 1.0, 0.0)
+            tire = build_tire(axle.tire) if relaxation and axle.tire is not None else None
+            sigma_y = _lateral_relaxation(axle, where, tire, unit_loads[i]) if relaxation else 1.0
             rows.append([k, axle.x, axle.steer, axle.tire_count, unit_loads[i], kind, stiffness, axle.track or 1.0,
-                         *entries[i], axle.roll_steer, axle.mechanical_trail, compliance, *spin, 1.0])  # fmt: skip
+                         *entries[i], axle.roll_steer, axle.mechanical_trail, compliance, *spin, 1.0,
+                         sigma_y])  # fmt: skip
             tires += [left, right]
         bodies += [unit.mass, unit.yaw_inertia, *body_entries, 0.0, 0.0]  # no external loads until commanded
     joints = []
@@ -327,6 +336,8 @@ def initial_state(model, p, table, speed):
         state = [0.0, 0.0, 0.0, speed, 0.0, 0.0] + [0.0] * (2 * (units - 1) + extra)
         if p[articulated.SPIN] > 0:
             state += list(speed / table[:, articulated.RADIUS]) + [0.0] * table.shape[0]
+        if p[articulated.RELAX] > 0:
+            state += [0.0] * table.shape[0]
         return np.array(state)
     state = [0.0, 0.0, 0.0, speed, 0.0, 0.0] + [0.0] * (4 if model == TWO_TRACK else 1)
     rows = table.shape[0]

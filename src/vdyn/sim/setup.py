@@ -248,11 +248,9 @@ def _articulated_setup(vehicle, speed, steer, duration, dt, hold_speed, method, 
                        road_friction, roll, drive_torque, brake_torque) -> Setup:  # fmt: skip
     """The setup of a combination on the articulated model: with roll when asked and the file has the roll data
     (:func:`vdyn.sim.assembly.has_roll_data`), else the yaw-plane model; with wheel spin the axles' drive and
-    brake torques."""
-    if relaxation or np.any(np.asarray(road_friction) != 1.0):
-        raise SimulationError(f"{vehicle.name}: the articulated model has no tire relaxation or road friction yet")
+    brake torques; tire relaxation and road friction as the two-track model's, per axle and per wheel."""
     rolling = bool(roll) and has_roll_data(vehicle)
-    table, tires, units = articulated_arrays(vehicle, rolling, wheel_spin)
+    table, tires, units = articulated_arrays(vehicle, rolling, wheel_spin, relaxation, road_friction)
     axles = len(table)
     drive = torque_samples(drive_torque, {axles: "axle"}, dt, steps, "drive_torque")
     brake = torque_samples(brake_torque, {axles: "axle"}, dt, steps, "brake_torque")
@@ -267,7 +265,7 @@ def _articulated_setup(vehicle, speed, steer, duration, dt, hold_speed, method, 
     n = len(vehicle.units)
     pitch = float(len(units) > articulated.N_UNIT * n + articulated.N_HITCH * (n - 1))  # coefficients appended
     params = np.array([float(hold_speed), speed, SPEED_GAIN, float(n), drag, float(rolling), 0.0, compliant, pitch,
-                       float(wheel_spin), *units])  # fmt: skip
+                       float(wheel_spin), float(relaxation), *units])  # fmt: skip
     code = kernel.ARTICULATED
     labels = [f"{int(k) + 1}_{i + 1}" for k, i in _axle_numbers(table)]
     metadata = {"vehicle": vehicle.name, "model": "articulated", "roll": rolling, "speed": speed, "duration": duration,
@@ -275,7 +273,8 @@ def _articulated_setup(vehicle, speed, steer, duration, dt, hold_speed, method, 
                 "method": method, "hold_speed": hold_speed, "load_transfer": bool(pitch), "vdyn_version": __version__,
                 "tires": [axle.tire.model if axle.tire else "axle cornering stiffness"
                           for unit in vehicle.units for axle in unit.axles]}  # fmt: skip
-    metadata["wheel_spin"] = bool(wheel_spin)
+    metadata |= {"wheel_spin": bool(wheel_spin), "tire_relaxation": bool(relaxation),
+                 "road_friction": np.asarray(road_friction, dtype=float).tolist()}  # fmt: skip
     return Setup(vehicle=vehicle, code=code, steps=steps, dt=dt, steer=input_samples(steer, dt, steps), drive=drive,
                   brake=brake, state0=initial_state(code, params, table, speed), params=params, table=table,
                   tires=tires, labels=labels, wheel_spin=bool(wheel_spin), metadata=metadata)  # fmt: skip

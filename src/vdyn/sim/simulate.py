@@ -337,7 +337,7 @@ _NULL_ROWS = {
     kernel.SINGLE_TRACK: {2: 2.0, 3: 1.0, 5: single_track.AXLE_STIFFNESS, 7: 1.0, 8: 1.0, 9: 1.0, 11: 1.0, 12: 1.0},
     kernel.ARTICULATED: {articulated.TIRES: 2.0, articulated.LOAD: 1.0, articulated.KIND: single_track.AXLE_STIFFNESS,
                          articulated.TRACK: 1.0, articulated.RADIUS: 1.0, articulated.SPIN_INERTIA: 1.0,
-                         articulated.SIGMA_X: 1.0, articulated.BRAKE_SMOOTHING: 1.0},
+                         articulated.SIGMA_X: 1.0, articulated.BRAKE_SMOOTHING: 1.0, articulated.SIGMA_Y: 1.0},
     kernel.TWO_TRACK: {two_track.TIRES: 1.0, two_track.LOAD: 1.0, two_track.KIND: single_track.AXLE_STIFFNESS,
                        two_track.RADIUS: 1.0, two_track.INERTIA: 1.0, two_track.SIGMA_X: 1.0,
                        two_track.BRAKE_SMOOTHING: 1.0, two_track.SIGMA_Y: 1.0, two_track.ACKERMANN_BASE: 1.0},
