@@ -185,9 +185,11 @@ def test_locked_wheels_slide_at_their_friction():
 
 
 def test_locking_the_drive_axles_jackknifes_and_the_trailer_axles_swing_the_trailer():
-    drive = maneuvers.run("jackknife-braking", "tractor_semitrailer", locked="drive").metrics
-    trailer = maneuvers.run("jackknife-braking", "tractor_semitrailer", locked="trailer").metrics
-    assert drive["jackknife"] and drive["articulation_change_1s_deg"] > 10.0 and drive["onset_time_10deg"] < 1.0
+    # from a circle at 2.5 m/s^2: fast enough that the sliding trailer swings before it stops
+    drive = maneuvers.run("jackknife-braking", "tractor_semitrailer", locked="drive", lateral_acceleration=2.5)
+    trailer = maneuvers.run("jackknife-braking", "tractor_semitrailer", locked="trailer", lateral_acceleration=2.5)
+    drive, trailer = drive.metrics, trailer.metrics
+    assert drive["jackknife"] and drive["articulation_change_1s_deg"] > 15.0 and drive["onset_time_10deg"] < 1.0
     assert not trailer["jackknife"] and trailer["trailer_swing"] and trailer["articulation_change_2s_deg"] < -5.0
 
 
