@@ -16,19 +16,9 @@ from vdyn.metrics.offtracking import kinematic_poses
 from vdyn.params.static import body, unit_extent
 from vdyn.sim import simulate
 from vdyn.sim.assembly import has_roll_data
+from vdyn.sim.channels import axle_label, unit_poses, unit_suffix
 from vdyn.sim.setup import MAX_BANK
 from vdyn.units import DEG, KPH, G
-
-
-def _rear_unit(vehicle):
-    """Suffix of the rearmost unit's channels ('' for a single unit)."""
-    return f"_{len(vehicle.units)}" if vehicle.is_combination else ""
-
-
-def _unit_poses(vehicle, result):
-    """Each unit's CG position [m] and yaw [rad] over time, ``(x, y, yaw)`` per unit."""
-    suffixes = [""] + [f"_{k}" for k in range(2, len(vehicle.units) + 1)]
-    return [(result[f"x{s}"], result[f"y{s}"], result[f"yaw{s}"]) for s in suffixes]
 
 
 def _point(pose, x, lateral=0.0):
@@ -78,8 +68,7 @@ def _all_lifted(vehicle, result):
     for k, unit in enumerate(vehicle.units):
         for i, axle in enumerate(unit.axles):
             if axle.steer == 0.0:  # a left turn, or a table low on the right, unloads the left wheels
-                label = f"{k + 1}_{i + 1}" if vehicle.is_combination else f"{i + 1}"
-                inner &= result[f"fz_{label}l"] <= 0.0
+                inner &= result[f"fz_{axle_label(vehicle, k, i)}l"] <= 0.0
     if any(event.name == "rollover" for event in result.events):  # a unit's side lifted: the run ended there
         inner[-1] = True
     return int(np.argmax(inner)) if np.any(inner) else None
@@ -200,9 +189,9 @@ class RearwardAmplification(Maneuver):
 
         amplitude, result = scaled_to(o["lateral_acceleration"], amplitude, run, peak, progress, self.name)
         lead_peak = peak(result)
-        suffix = _rear_unit(vehicle)
+        suffix = unit_suffix(len(vehicle.units) - 1)
         rear_peak = float(np.max(np.abs(result[f"lateral_acceleration{suffix}"])))
-        (front_x, front_y), (rear_x, rear_y) = _axle_paths(vehicle, _unit_poses(vehicle, result))
+        (front_x, front_y), (rear_x, rear_y) = _axle_paths(vehicle, unit_poses(result, len(vehicle.units)))
         offset = float(front_y[-1])  # the lane change's lateral offset of the steer axle
         overshoot = float(np.max(np.sign(offset) * (rear_y - offset))) if offset else 0.0
         metrics = {"rearward_amplification": rear_peak / lead_peak, "lead_peak_lateral_acceleration": lead_peak,
@@ -246,7 +235,7 @@ class LowSpeedOfftracking(Maneuver):
         distance = 2 * length + 20.0 + radius * math.pi / 2
         result = simulate(vehicle, model=model, speed=speed, controller=driver, duration=distance / speed, dt=o["dt"])
         progress(1, 1)
-        poses = _unit_poses(vehicle, result)
+        poses = unit_poses(result, len(vehicle.units))
         offtracking, swept = _low_speed_measures(vehicle, poses)
         front = _axle_paths(vehicle, poses)[0]
         kinematic = _low_speed_measures(vehicle, kinematic_poses(vehicle, *front, float(result["yaw"][0])))
@@ -298,7 +287,7 @@ class YawDamping(Maneuver):
         pulse = lambda t: amplitude * np.clip(1 - np.abs(np.asarray(t) - start - width / 2) / (width / 2), 0, 1)  # noqa: E731
         result = simulate(vehicle, model=model, speed=speed, steer=pulse, duration=o["record"], dt=o["dt"])
         progress(1, 1)
-        signal = result[f"yaw_rate{_rear_unit(vehicle)}"][result.time > start + width]
+        signal = result[f"yaw_rate{unit_suffix(len(vehicle.units) - 1)}"][result.time > start + width]
         peaks = [abs(signal[i]) for i in range(1, len(signal) - 1)
                  if abs(signal[i]) >= abs(signal[i - 1]) and abs(signal[i]) > abs(signal[i + 1])
                  and abs(signal[i]) > 1e-3 * np.max(np.abs(signal))][1:]  # fmt: skip  # the first is still forced

@@ -6,14 +6,18 @@ import numpy as np
 
 from vdyn.params.static import body, unit_extent
 from vdyn.plots import pyplot
+from vdyn.sim.channels import axle_label, unit_poses, unit_suffix
 
 
 def _poses(result, vehicle, index):
     """``(x, y, yaw)`` of every unit's CG at sample ``index``."""
-    poses = [(result["x"][index], result["y"][index], result["yaw"][index])]
-    for k in range(2, len(vehicle.units) + 1):
-        poses.append((result[f"x_{k}"][index], result[f"y_{k}"][index], result[f"yaw_{k}"][index]))
-    return poses
+    return [tuple(values[index] for values in pose) for pose in unit_poses(result, len(vehicle.units))]
+
+
+def _draw_paths(axis, result, vehicle):
+    """The CG path of every unit: the lead unit's solid, the others dashed."""
+    for k, (x, y, _) in enumerate(unit_poses(result, len(vehicle.units))):
+        axis.plot(x, y, color="tab:gray", lw=0.8, ls="-" if k == 0 else "--")
 
 
 def _draw_units(axis, vehicle, poses, alpha=1.0):
@@ -35,19 +39,13 @@ def _draw_units(axis, vehicle, poses, alpha=1.0):
     return artists
 
 
-def _wheel_load(result, vehicle, k, i, side):
-    """Channel of the load [N] on side ``side`` (``l``/``r``) of axle ``i`` of unit ``k`` (0-based)."""
-    label = f"{k + 1}_{i + 1}" if vehicle.is_combination else f"{i + 1}"
-    return result[f"fz_{label}{side}"]
-
-
 def _draw_rear(axis, vehicle, result, index):
     """Rear view at sample ``index``: each unit side by side, its body rolled by its roll angle about its roll
     axis over its rearmost axle's two wheels (red when lifted). Viewed from behind: the vehicle's right on the
     right, a positive roll (ISO 8855, right side down) turns the body clockwise."""
     artists, offset = [], 0.0
     for k, unit in enumerate(vehicle.units):
-        roll = result["roll" if k == 0 else f"roll_{k + 1}"][index]
+        roll = result[f"roll{unit_suffix(k)}"][index]
         i = min(range(len(unit.axles)), key=lambda a: unit.axles[a].x)
         axle = unit.axles[i]
         outline, track = body(unit), axle.track or 2.0
@@ -58,7 +56,7 @@ def _draw_rear(axis, vehicle, result, index):
         c, s = np.cos(roll), np.sin(roll)
         artists += axis.plot(offset + u * c + z * s, pivot - u * s + z * c, color="tab:blue", lw=1.5)
         for side, lateral in (("l", -track / 2), ("r", track / 2)):
-            lifted = _wheel_load(result, vehicle, k, i, side)[index] <= 0.0
+            lifted = result[f"fz_{axle_label(vehicle, k, i)}{side}"][index] <= 0.0
             radius = axle.wheel_radius or 0.5
             artists += axis.plot(offset + lateral + np.array([-0.15, 0.15, 0.15, -0.15, -0.15]),
                                  np.array([0, 0, 2, 2, 0]) * radius + (0.05 if lifted else 0.0),
@@ -73,9 +71,7 @@ def top_view_strip(result, vehicle, count=8):
     """One figure with the outlines at ``count`` instants over the run and the CG paths."""
     plt = pyplot()
     figure, axis = plt.subplots(figsize=(11, 5))
-    axis.plot(result["x"], result["y"], color="tab:gray", lw=0.8)
-    for k in range(2, len(vehicle.units) + 1):
-        axis.plot(result[f"x_{k}"], result[f"y_{k}"], color="tab:gray", lw=0.8, ls="--")
+    _draw_paths(axis, result, vehicle)
     for index in np.linspace(0, len(result.time) - 1, count).astype(int):
         _draw_units(axis, vehicle, _poses(result, vehicle, index), alpha=0.35 + 0.65 * index / (len(result.time) - 1))
     axis.set_aspect("equal", adjustable="datalim")
@@ -123,9 +119,7 @@ def write_animation(result, vehicle, path, fps=10, window=30.0):
         axis.set_title(f"{vehicle.name}  t = {result.time[index]:.1f} s")
         return drawn
 
-    axis.plot(result["x"], result["y"], color="tab:gray", lw=0.8)
-    for k in range(2, len(vehicle.units) + 1):
-        axis.plot(result[f"x_{k}"], result[f"y_{k}"], color="tab:gray", lw=0.8, ls="--")
+    _draw_paths(axis, result, vehicle)
     axis.set_aspect("equal")
     axis.grid(True)
     animation = FuncAnimation(figure, frame, frames=frames, blit=False)

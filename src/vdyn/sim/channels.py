@@ -9,6 +9,23 @@ from vdyn.sim import kernel
 from vdyn.sim.result import Event, Result
 from vdyn.sim.setup import Setup
 
+
+def unit_suffix(k):
+    """Suffix of unit ``k``'s channels (0-based): '' for the lead unit, ``_2``, ``_3``... for the trailing ones."""
+    return "" if k == 0 else f"_{k + 1}"
+
+
+def axle_label(vehicle, k, i):
+    """Label of axle ``i`` of unit ``k`` (0-based) in channel names: ``<unit>_<axle>`` on a combination, else the
+    axle number (wheels add ``l``/``r``)."""
+    return f"{k + 1}_{i + 1}" if vehicle.is_combination else f"{i + 1}"
+
+
+def unit_poses(result, units):
+    """Each of the ``units`` units' CG position [m] and yaw [rad] over time, ``(x, y, yaw)`` per unit."""
+    return [tuple(result[f"{name}{unit_suffix(k)}"] for name in ("x", "y", "yaw")) for k in range(units)]
+
+
 #: Units of the body channels.
 CHANNEL_UNITS = {"x": "m", "y": "m", "yaw": "rad", "vx": "m/s", "vy": "m/s", "yaw_rate": "rad/s",
                  "lateral_acceleration": "m/s^2", "longitudinal_acceleration": "m/s^2", "sideslip": "rad",
@@ -94,7 +111,7 @@ def build_result(setup: Setup, report, states, accelerations, channels_by_row) -
             n = len(setup.vehicle.units)
             base = 4 + 2 * n
             for k in range(n):
-                suffix = "" if k == 0 else f"_{k + 1}"
+                suffix = unit_suffix(k)
                 channels |= {f"roll{suffix}": states[:, base + k], f"roll_rate{suffix}": states[:, base + n + k]}
                 units |= {f"roll{suffix}": "rad", f"roll_rate{suffix}": "rad/s"}
             for i, label in enumerate(setup.labels):
@@ -104,7 +121,7 @@ def build_result(setup: Setup, report, states, accelerations, channels_by_row) -
             unit_of = setup.table[:, articulated.UNIT].astype(int)
             for k in range(n):
                 mine = unit_of == k
-                suffix = "" if k == 0 else f"_{k + 1}"
+                suffix = unit_suffix(k)
                 channels[f"load_transfer_ratio{suffix}"] = _load_transfer_ratio(
                     channels_by_row[:done, 5][:, mine], channels_by_row[:done, 4][:, mine]
                 )
